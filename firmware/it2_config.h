@@ -1,0 +1,83 @@
+/* it2nav compile-time configuration.
+ *
+ * Every size in the firmware comes from here. Each limit may be overridden
+ * with -D on the compiler command line; the defaults follow
+ * shared/spec/model.md. Memory costs are for float32 on a Cortex-M4F.
+ */
+#ifndef IT2_CONFIG_H
+#define IT2_CONFIG_H
+
+/* Network inputs: [s_left, s_front, s_right, s_goal]. Fixed by the state. */
+#define IT2_N_IN 4
+
+/* Network outputs, one Q value per action (+30, +15, 0, -15, -30 deg). */
+#define IT2_N_OUT 5
+
+/* Interval type-2 sets per input (the paper's K). */
+#ifndef IT2_SETS
+#define IT2_SETS 3
+#endif
+
+/* IT2FNN rule structure: IT2_RULES_GRID (one rule per combination of one
+ * set of each input, IT2_SETS^4 rules) or IT2_RULES_DIAGONAL (rule j uses
+ * set j of every input, IT2_SETS rules). Decided at compile time so the hot
+ * path has no branch on it. */
+#define IT2_RULES_GRID 0
+#define IT2_RULES_DIAGONAL 1
+#ifndef IT2_RULE_BASE
+#define IT2_RULE_BASE IT2_RULES_GRID
+#endif
+
+#if IT2_RULE_BASE == IT2_RULES_GRID
+#define IT2_RULES (IT2_SETS * IT2_SETS * IT2_SETS * IT2_SETS)
+#else
+#define IT2_RULES IT2_SETS
+#endif
+
+/* Type-1 FNN baseline: sets per input and its rule structure (same choices
+ * as above). 6 sets on a grid = 1296 rules, 26 KiB of weights: host only. */
+#ifndef FNN_SETS
+#define FNN_SETS 6
+#endif
+#ifndef FNN_RULE_BASE
+#define FNN_RULE_BASE IT2_RULES_GRID
+#endif
+#if FNN_RULE_BASE == IT2_RULES_GRID
+#define FNN_RULES (FNN_SETS * FNN_SETS * FNN_SETS * FNN_SETS)
+#else
+#define FNN_RULES FNN_SETS
+#endif
+
+/* BP-Q baseline: hidden tanh units of the 4-H-5 perceptron. */
+#ifndef MLP_HIDDEN
+#define MLP_HIDDEN 16
+#endif
+
+/* Largest rule count the type-reduction code accepts. Costs nothing by
+ * itself: callers own the work buffers. Must be >= IT2_RULES and fit the
+ * uint16_t sort order. */
+#ifndef KM_MAX_RULES
+#define KM_MAX_RULES 1024
+#endif
+
+/* Iteration bound of KM and EKM. Exact KM converges in at most n
+ * iterations; the bound is a guard against a broken invariant. */
+#ifndef KM_MAX_ITER
+#define KM_MAX_ITER 64
+#endif
+
+/* Range sensor: beams over -90..+90 deg, 5 per sector (right, front, left). */
+#define IT2_BEAMS 15
+#define IT2_BEAMS_PER_SECTOR 5
+
+#if IT2_RULES > KM_MAX_RULES
+#error "IT2_RULES exceeds KM_MAX_RULES"
+#endif
+#if KM_MAX_RULES > 65535
+#error "KM_MAX_RULES must fit uint16_t"
+#endif
+#if IT2_SETS < 1 || FNN_SETS < 1
+#error "need at least one set per input"
+#endif
+
+#endif /* IT2_CONFIG_H */

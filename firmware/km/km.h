@@ -1,0 +1,61 @@
+/* Type reduction of an interval type-2 fuzzy system: the interval weighted
+ * centroid [y_l, y_r] of n rules with consequents c_i and firing intervals
+ * [lo_i, hi_i].
+ *
+ * All three algorithms (Karnik-Mendel, Enhanced KM, EIASC) return the same
+ * interval: the exact minimum and maximum of sum(f c) / sum(f) over every
+ * f in the firing box. They work on the rules in ascending order of c,
+ * given as a permutation that the caller keeps between calls (km_sort), so a
+ * network whose consequents move a little per step re-sorts in O(n).
+ */
+#ifndef KM_H
+#define KM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "it2_config.h"
+#include "it2_err.h"
+
+/* Index into a rule list; the narrowest type that holds KM_MAX_RULES. */
+#if KM_MAX_RULES <= 255
+typedef uint8_t km_idx_t;
+#else
+typedef uint16_t km_idx_t;
+#endif
+
+enum km_algo {
+    KM_ALGO_KM = 0,    /* Karnik-Mendel iterations */
+    KM_ALGO_EKM = 1,   /* Enhanced KM (Wu and Mendel 2009) */
+    KM_ALGO_EIASC = 2, /* Enhanced iterative algorithm with stop condition */
+};
+
+/* Switch points count rules in ascending order of c: y_l takes the upper
+ * firing of the first `l` rules and the lower firing of the rest; y_r takes
+ * the lower firing of the first `r` rules and the upper firing of the rest.
+ * These are the firings the gradient of y_l and y_r must use. */
+struct km_result {
+    float y_l;         /* left end of the centroid interval */
+    float y_r;         /* right end, y_l <= y_r */
+    km_idx_t l;        /* left switch point, 0..n */
+    km_idx_t r;        /* right switch point, 0..n */
+};
+
+/* Sort `order` (a permutation of 0..n-1) so that c[order[i]] ascends.
+ * Insertion sort: O(n) when the previous order is nearly right. Ties keep
+ * their previous relative order, so the result is deterministic. */
+void km_sort(const float *c, km_idx_t *order, size_t n);
+
+/* Set `order` to the identity permutation 0..n-1. */
+void km_order_init(km_idx_t *order, size_t n);
+
+/* Interval centroid of n rules (1 <= n <= KM_MAX_RULES).
+ * c: consequents; lo, hi: firing bounds with 0 <= lo_i <= hi_i, all finite;
+ * order: c sorted ascending through it (km_sort).
+ * Returns IT2_OK; IT2_E_NOFIRE when every hi_i is zero; IT2_E_INVAL for
+ * n out of range; IT2_E_NOCONV if KM or EKM hits KM_MAX_ITER. */
+int km_interval(enum km_algo algo, const float *c, const float *lo,
+                const float *hi, const km_idx_t *order, size_t n,
+                struct km_result *out);
+
+#endif /* KM_H */
