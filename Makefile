@@ -15,8 +15,8 @@ FW_WARN  := -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshadow \
             -Wstrict-prototypes -Wmissing-prototypes
 FW_INC   := -Ifirmware -Ihal/include
 HOST_CFLAGS := $(FW_STD) $(FW_INC)
-TEST_CFLAGS := -std=c99 -O1 -g -ffp-contract=off -Wall -Wextra -Werror \
-               -Wno-unused-parameter $(FW_INC) -Itests/unit
+TEST_CFLAGS := -std=c99 -O1 -g -ffp-contract=off -Wall -Wextra -Werror -Ihal/fake \
+               -Wno-unused-parameter $(FW_INC) -Itests/unit -Itests/unit/support
 
 FW_SRCS   := $(shell find firmware -name '*.c' | sort)
 FW_OBJS   := $(FW_SRCS:%.c=$(HOST)/obj/%.o)

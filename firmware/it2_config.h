@@ -70,6 +70,29 @@
 #define IT2_BEAMS 15
 #define IT2_BEAMS_PER_SECTOR 5
 
+/* Robot and task (shared/spec/model.md, "Robot, sensors, actions"). */
+#define IT2_RANGE_MAX_M 5.0f       /* sensor range D, metres */
+#define IT2_BETA_MPS 2.0f          /* speed scale beta of v = beta min(d_min, D) / D */
+#define IT2_DT_S 0.1f              /* control period, seconds */
+#define IT2_WHEEL_BASE_M 0.4f      /* differential drive track, metres */
+#define IT2_ACTION_DEG {30.0f, 15.0f, 0.0f, -15.0f, -30.0f} /* heading change per step, left positive */
+
+/* Learning defaults (paper: gamma 0.9, greedy with probability 0.85). */
+#define IT2_GAMMA 0.9f
+#define IT2_GREEDY_PROB 0.85f
+
+/* Reward defaults (spec "Reward": 0.3, 0.3, 1 scaled by 0.3). */
+#define IT2_K_GOAL 0.09f
+#define IT2_K_OBS 0.09f
+#define IT2_R_END 0.3f
+#define IT2_D_SAFE_M 1.0f
+
+/* Host builds carry the two baselines; the MCU image sets this to 0 and
+ * carries IT2FNN-Q alone (FNN-Q's 1296 rules need 26 KiB of weights). */
+#ifndef IT2_WITH_BASELINES
+#define IT2_WITH_BASELINES 1
+#endif
+
 #if IT2_RULES > KM_MAX_RULES
 #error "IT2_RULES exceeds KM_MAX_RULES"
 #endif

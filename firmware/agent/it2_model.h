@@ -9,6 +9,9 @@
 struct it2_model {
     const char *name;  /* "it2fnn-q", "fnn-q" or "bp-q" */
     void *net;         /* the network these calls act on */
+    void *params;      /* its learned parameters, one plain struct */
+    unsigned params_size; /* bytes of *params */
+    unsigned kind;     /* enum it2_blob_kind of the parameters */
 
     /* Q value of every action in state x (network inputs, normalised).
      * Returns IT2_OK or a negative error; q is then left unspecified. */

@@ -1,0 +1,82 @@
+#include "agent/it2_agent.h"
+
+#include <string.h>
+
+#include "agent/it2_policy.h"
+#include "it2_err.h"
+
+void it2_agent_cfg_default(struct it2_agent_cfg *cfg)
+{
+    cfg->gamma = IT2_GAMMA;
+    cfg->greedy_prob = IT2_GREEDY_PROB;
+    cfg->sarsa = 0;
+}
+
+void it2_agent_init(struct it2_agent *ag, const struct it2_model *model,
+                    const struct it2_agent_cfg *cfg, uint32_t seed)
+{
+    memset(ag, 0, sizeof *ag);
+    ag->model = *model;
+    ag->cfg = *cfg;
+    it2_rng_seed(&ag->rng, seed);
+}
+
+void it2_agent_reset(struct it2_agent *ag)
+{
+    ag->has_prev = 0;
+}
+
+static float it2_max_q(const float q[IT2_N_OUT])
+{
+    return q[it2_policy_greedy(q)];
+}
+
+/* Step on the pending transition towards target. A refusal leaves the
+ * model as it was; it is counted, and the robot goes on. */
+static void it2_agent_learn(struct it2_agent *ag, float target)
+{
+    int err = ag->model.update(ag->model.net, ag->x_prev, ag->a_prev, target,
+                               &ag->td_error);
+    if (err == IT2_OK) {
+        ag->updates++;
+    } else {
+        ag->refused++;
+    }
+}
+
+int it2_agent_step(struct it2_agent *ag, const float x[IT2_N_IN],
+                   float reward, int learn, int explore, unsigned *action)
+{
+    int err = ag->model.forward(ag->model.net, x, ag->q);
+    if (err < 0) {
+        return err;
+    }
+    unsigned a = explore ? it2_policy_egreedy(ag->q, ag->cfg.greedy_prob, &ag->rng)
+                         : it2_policy_greedy(ag->q);
+    if (learn && ag->has_prev) {
+        float next = ag->cfg.sarsa ? ag->q[a] : it2_max_q(ag->q);
+        it2_agent_learn(ag, reward + ag->cfg.gamma * next);
+    }
+    memcpy(ag->x_prev, x, sizeof ag->x_prev);
+    ag->a_prev = a;
+    ag->has_prev = 1;
+    *action = a;
+    return IT2_OK;
+}
+
+int it2_agent_end(struct it2_agent *ag, const float x[IT2_N_IN], float reward,
+                  int terminal, int learn)
+{
+    int err = ag->model.forward(ag->model.net, x, ag->q);
+    if (err == IT2_OK && learn && ag->has_prev) {
+        float target = reward;
+        if (!terminal) {
+            /* SARSA has no next action at a timeout: bootstrap from the
+             * greedy one, as Q-learning does. */
+            target += ag->cfg.gamma * it2_max_q(ag->q);
+        }
+        it2_agent_learn(ag, target);
+    }
+    ag->has_prev = 0;
+    return err;
+}

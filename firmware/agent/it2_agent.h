@@ -1,0 +1,56 @@
+/* Online Q-learning (or SARSA) over any it2_model: one gradient step per
+ * control step on the action taken (shared/spec/model.md, "Q-learning"). */
+#ifndef IT2_AGENT_H
+#define IT2_AGENT_H
+
+#include <stdint.h>
+
+#include "it2_config.h"
+#include "agent/it2_model.h"
+#include "common/it2_rng.h"
+
+struct it2_agent_cfg {
+    float gamma;        /* discount, 0..1 (paper 0.9) */
+    float greedy_prob;  /* probability of the greedy action, 0..1 (paper 0.85) */
+    uint8_t sarsa;      /* 1: bootstrap from the action taken next (SARSA) */
+};
+
+/* Defaults from it2_config.h: gamma 0.9, greedy 0.85, Q-learning. */
+void it2_agent_cfg_default(struct it2_agent_cfg *cfg);
+
+struct it2_agent {
+    struct it2_model model;
+    struct it2_agent_cfg cfg;
+    struct it2_rng rng;            /* exploration stream */
+    float x_prev[IT2_N_IN];        /* state of the pending transition */
+    unsigned a_prev;               /* action taken there */
+    uint8_t has_prev;              /* a transition waits for its reward */
+    float q[IT2_N_OUT];            /* Q at the last state observed */
+    float td_error;                /* TD error of the last update */
+    uint32_t updates;              /* gradient steps taken */
+    uint32_t refused;              /* steps the model refused (non-finite) */
+};
+
+/* Bind the agent to a model; seed its exploration stream. */
+void it2_agent_init(struct it2_agent *ag, const struct it2_model *model,
+                    const struct it2_agent_cfg *cfg, uint32_t seed);
+
+/* Forget the pending transition (a new episode starts). */
+void it2_agent_reset(struct it2_agent *ag);
+
+/* A non-terminal state x was reached with `reward` for the pending
+ * transition. learn: update on that transition; explore: epsilon-greedy,
+ * else greedy. Writes the chosen action. The action is chosen on the
+ * parameters before the update (the same Q gives target and choice).
+ * An update the model refuses is counted in `refused`, not returned.
+ * Returns IT2_OK, or the forward pass's error (no action is chosen). */
+int it2_agent_step(struct it2_agent *ag, const float x[IT2_N_IN],
+                   float reward, int learn, int explore, unsigned *action);
+
+/* The episode ended in state x with `reward`. terminal (goal, collision):
+ * target = reward; otherwise (timeout) bootstrap from x. Clears the
+ * pending transition. Returns IT2_OK or the forward pass's error. */
+int it2_agent_end(struct it2_agent *ag, const float x[IT2_N_IN], float reward,
+                  int terminal, int learn);
+
+#endif /* IT2_AGENT_H */

@@ -1,0 +1,29 @@
+/* Reward from observations (shared/spec/model.md, "Reward"). */
+#ifndef IT2_REWARD_H
+#define IT2_REWARD_H
+
+enum it2_outcome {
+    IT2_OUTCOME_NONE = 0,      /* the episode goes on */
+    IT2_OUTCOME_GOAL = 1,      /* terminal, +r_end */
+    IT2_OUTCOME_COLLISION = 2, /* terminal, -r_end */
+    IT2_OUTCOME_TIMEOUT = 3,   /* step limit: shaped reward, not terminal */
+};
+
+struct it2_reward_cfg {
+    float k_goal;   /* weight of the approach term, per (beta dt) metres */
+    float k_obs;    /* weight of the obstacle term at d_min = 0 */
+    float r_end;    /* terminal reward magnitude */
+    float d_safe;   /* metres; closer than this to an obstacle is penalised */
+    float beta;     /* speed scale, m/s: normalises the approach term */
+    float dt;       /* control period, s */
+};
+
+/* The spec's defaults from it2_config.h. */
+void it2_reward_cfg_default(struct it2_reward_cfg *cfg);
+
+/* Reward of one move: goal distance before and after (metres), the smallest
+ * range after the move (metres) and the outcome. */
+float it2_reward(const struct it2_reward_cfg *cfg, float d_goal_prev,
+                 float d_goal, float d_min, enum it2_outcome outcome);
+
+#endif /* IT2_REWARD_H */

@@ -1,0 +1,165 @@
+#include "app/it2_app.h"
+
+#include <string.h>
+
+#include "common/it2_math.h"
+#include "it2_err.h"
+#include "params/it2_blob.h"
+#include "robot/it2_drive.h"
+#include "robot/it2_state.h"
+
+#if HAL_BEAMS != IT2_BEAMS || HAL_ACTIONS != IT2_N_OUT
+#error "hal.h and it2_config.h disagree on the frame's sizes"
+#endif
+
+void it2_app_cfg_default(struct it2_app_cfg *cfg)
+{
+    cfg->learn = 1;
+    cfg->explore = 1;
+    cfg->frame_timeout_ms = 5000u;
+    it2_reward_cfg_default(&cfg->reward);
+}
+
+void it2_app_init(struct it2_app *app, const struct it2_agent *agent,
+                  const struct it2_app_cfg *cfg)
+{
+    memset(app, 0, sizeof *app);
+    app->agent = *agent;
+    app->cfg = *cfg;
+    app->step = -1;
+}
+
+static enum it2_outcome it2_frame_outcome(const struct hal_frame *f)
+{
+    if (f->collision) {
+        return IT2_OUTCOME_COLLISION;
+    }
+    if (f->goal_reached) {
+        return IT2_OUTCOME_GOAL;
+    }
+    return f->timeout ? IT2_OUTCOME_TIMEOUT : IT2_OUTCOME_NONE;
+}
+
+/* A frame that does not follow the previous one (new episode, or a gap)
+ * starts afresh: no transition spans it. */
+static int it2_frame_continues(const struct it2_app *app,
+                               const struct hal_frame *f)
+{
+    return f->step > 0 && f->episode == app->episode && f->step == app->step + 1;
+}
+
+static void it2_command_stop(struct hal_command *cmd)
+{
+    cmd->left_mps = 0.0f;
+    cmd->right_mps = 0.0f;
+    cmd->action = -1;
+}
+
+int it2_app_step(struct it2_app *app, const struct hal_frame *f,
+                 struct hal_command *cmd)
+{
+    memset(cmd, 0, sizeof *cmd);
+    cmd->seq = f->seq;
+    cmd->utime = f->utime;
+    it2_command_stop(cmd);
+
+    float x[IT2_N_IN];
+    int err = it2_state_from_scan(f->ranges_m, f->range_max_m, f->goal_angle_rad, x);
+    if (err == IT2_OK && !(it2_isfinite(f->goal_dist_m) && f->goal_dist_m >= 0.0f)) {
+        err = IT2_E_RANGE;
+    }
+    if (err < 0) {
+        app->bad_frames++;
+        app->step = -1;
+        it2_agent_reset(&app->agent);
+        cmd->errors = (int32_t)app->agent.refused;
+        return err;
+    }
+
+    int learn = app->cfg.learn && !f->eval;
+    int explore = app->cfg.explore && !f->eval;
+    int continues = it2_frame_continues(app, f);
+    if (!continues) {
+        it2_agent_reset(&app->agent);
+    }
+    float d_min = it2_scan_min(f->ranges_m, f->range_max_m);
+    enum it2_outcome outcome = continues ? it2_frame_outcome(f) : IT2_OUTCOME_NONE;
+    float reward = continues ? it2_reward(&app->cfg.reward, app->d_goal_prev,
+                                          f->goal_dist_m, d_min, outcome)
+                             : 0.0f;
+
+    if (outcome != IT2_OUTCOME_NONE) {
+        err = it2_agent_end(&app->agent, x, reward,
+                            outcome != IT2_OUTCOME_TIMEOUT, learn);
+    } else {
+        unsigned a = 0;
+        err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);
+        if (err == IT2_OK) {
+            struct it2_wheels w = it2_drive(a, d_min);
+            cmd->left_mps = w.left_mps;
+            cmd->right_mps = w.right_mps;
+            cmd->action = (int32_t)a;
+        }
+    }
+    memcpy(cmd->q, app->agent.q, sizeof cmd->q);
+    cmd->reward = reward;
+    cmd->errors = (int32_t)app->agent.refused;
+    app->d_goal_prev = f->goal_dist_m;
+    app->episode = f->episode;
+    app->step = f->step;
+    return err;
+}
+
+int it2_app_run(struct it2_app *app)
+{
+    struct hal_frame frame;
+    struct hal_command cmd;
+    for (;;) {
+        int err = hal_frame_read(&frame, app->cfg.frame_timeout_ms);
+        if (err == IT2_E_CORRUPT) {
+            continue; /* dropped and counted by the binding */
+        }
+        if (err < 0) {
+            hal_motors_stop();
+            hal_log("no frame from the simulator: motors stopped", err);
+            return err;
+        }
+        if (frame.done) {
+            hal_motors_stop();
+            return IT2_OK;
+        }
+        if (it2_app_step(app, &frame, &cmd) == IT2_E_RANGE) {
+            hal_log("bad sensor frame (NaN, infinite or negative value): motors stopped; seq",
+                    frame.seq);
+        }
+        err = hal_command_write(&cmd);
+        if (err < 0) {
+            hal_motors_stop();
+            hal_log("cannot send the motor command: motors stopped", err);
+            return err;
+        }
+    }
+}
+
+int it2_app_save(const struct it2_app *app, uint8_t *buf, size_t cap)
+{
+    const struct it2_model *m = &app->agent.model;
+    int n = it2_blob_write((enum it2_blob_kind)m->kind, m->params,
+                           m->params_size, buf, cap);
+    if (n < 0) {
+        return n;
+    }
+    return hal_params_store(buf, (size_t)n);
+}
+
+int it2_app_load(struct it2_app *app, uint8_t *buf, size_t cap)
+{
+    const struct it2_model *m = &app->agent.model;
+    size_t n = 0;
+    int err = hal_params_load(buf, cap, &n);
+    if (err < 0) {
+        return err;
+    }
+    return it2_blob_read((enum it2_blob_kind)m->kind, buf, n, m->params,
+                         m->params_size);
+}

@@ -1,0 +1,19 @@
+/* From an action to wheel speeds: the speed law v = beta min(d_min, D) / D
+ * and a heading change of the action's angle over one control period. */
+#ifndef IT2_DRIVE_H
+#define IT2_DRIVE_H
+
+#include "it2_config.h"
+
+struct it2_wheels {
+    float left_mps;   /* m/s */
+    float right_mps;  /* m/s */
+};
+
+/* Heading change of action a (0..IT2_N_OUT-1) in radians, left positive. */
+float it2_action_angle(unsigned a);
+
+/* Wheel speeds for action a at smallest range d_min (metres, >= 0). */
+struct it2_wheels it2_drive(unsigned a, float d_min);
+
+#endif /* IT2_DRIVE_H */

@@ -1,0 +1,56 @@
+#include "stub_model.h"
+
+#include <string.h>
+
+#include "it2_err.h"
+#include "params/it2_blob.h"
+
+static int stub_forward(void *net, const float x[IT2_N_IN], float q[IT2_N_OUT])
+{
+    struct stub_model *m = net;
+    for (unsigned k = 0; k < IT2_N_OUT; k++) {
+        q[k] = m->b[k];
+        for (unsigned i = 0; i < IT2_N_IN; i++) {
+            q[k] += m->w[k][i] * x[i];
+        }
+    }
+    return IT2_OK;
+}
+
+static int stub_update(void *net, const float x[IT2_N_IN], unsigned a,
+                       float target, float *td_error)
+{
+    struct stub_model *m = net;
+    float q[IT2_N_OUT];
+    stub_forward(net, x, q);
+    m->n_updates++;
+    m->last_action = a;
+    m->last_target = target;
+    memcpy(m->last_x, x, sizeof m->last_x);
+    *td_error = target - q[a];
+    if (m->refuse) {
+        return IT2_E_RANGE;
+    }
+    m->b[a] += m->rate * *td_error;
+    for (unsigned i = 0; i < IT2_N_IN; i++) {
+        m->w[a][i] += m->rate * *td_error * x[i];
+    }
+    return IT2_OK;
+}
+
+void stub_model_init(struct stub_model *m, const float b[IT2_N_OUT],
+                     struct it2_model *model)
+{
+    memset(m, 0, sizeof *m);
+    if (b) {
+        memcpy(m->b, b, sizeof m->b);
+    }
+    m->rate = 0.1f;
+    model->name = "stub";
+    model->net = m;
+    model->params = m->b;
+    model->params_size = sizeof m->b + sizeof m->w;
+    model->kind = IT2_BLOB_MLP;
+    model->forward = stub_forward;
+    model->update = stub_update;
+}
