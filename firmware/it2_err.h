@@ -17,4 +17,7 @@ enum it2_err {
     IT2_E_NOCONV = -201,    /* an iteration hit its bound (broken invariant) */
 };
 
+/* A short English name of err ("ok", "corrupt data", ...); never NULL. */
+const char *it2_strerror(int err);
+
 #endif /* IT2_ERR_H */

@@ -1,0 +1,15 @@
+# The main job: train on a map and evaluate, results under build/run/.
+
+MAP      ?= maps/default.json
+ALGO     ?= it2fnn-q
+SEED     ?= 1
+EPISODES ?= 100
+NOISE    ?= 0
+RUN_DIR  ?= $(BUILD)/run
+
+.PHONY: run
+
+run: deps ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE=)
+	@$(MAKE) --no-print-directory host lcm-net
+	tools/experiment --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
+	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR)
