@@ -1,0 +1,80 @@
+/* Type-1 fuzzy neural network, the FNN-Q baseline (shared/spec/model.md,
+ * "Baselines"): the IT2FNN with type-1 Gaussian sets, FNN_SETS per input,
+ * FNN_RULES product rules indexed as in it2_rules.h, and no type reduction:
+ * Q_k = sum_r f_r w_kr / sum_r f_r. Same learning rates and refusal rule as
+ * the IT2FNN. Host only in the default configuration (1296 rules, 26 KiB
+ * of weights). */
+#ifndef FNN_H
+#define FNN_H
+
+#include <stdint.h>
+
+#include "it2_config.h"
+#include "it2_err.h"
+#include "net/it2_rates.h"
+#include "common/it2_rng.h"
+#include "agent/it2_model.h"
+
+/* A type-1 Gaussian set N(c, sigma; x). */
+struct fnn_set {
+    float c;      /* centre, normalised input units */
+    float sigma;  /* spread, >= the rates' sigma_min */
+};
+
+/* Parameters: everything that is learned and persisted, floats only. */
+struct fnn_params {
+    struct fnn_set sets[IT2_N_IN][FNN_SETS]; /* set j of input i */
+    float w[IT2_N_OUT][FNN_RULES];  /* consequent of rule r for output k */
+};
+
+struct fnn {
+    struct fnn_params p;
+    struct it2_rates rates;
+    /* Working state of the last x fired (fnn_fire). */
+    float grade[IT2_N_IN * FNN_SETS]; /* set j of input i at [i*FNN_SETS+j] */
+    float fire[FNN_RULES];            /* firing of each rule, 0..1 */
+    float fire_sum;                   /* sum of fire, > 0 after a forward */
+    uint32_t refused;                 /* updates refused as non-finite */
+};
+
+/* Gradient of one output Q_k with respect to every parameter. */
+struct fnn_grad {
+    float w[FNN_RULES];                      /* dQ_k / dw[k][r] */
+    struct fnn_set sets[IT2_N_IN][FNN_SETS]; /* dQ_k / d(c, sigma) */
+};
+
+/* Sets of the spec (FNN_SETS 6: distance centres 0, 0.2, .., 1 sigma 0.1,
+ * goal centres -1, -0.6, .., 1 sigma 0.2; other counts evenly spaced, sigma
+ * half the spacing; FNN_SETS 3: the midpoints of the IT2 expertise sets'
+ * centres with their sigma), weights uniform in [-0.01, 0.01) from rng in
+ * the order w[0][0], w[0][1], .., the IT2FNN's rates, refused = 0. */
+void fnn_init(struct fnn *net, struct it2_rng *rng);
+
+/* Grades and rule firings at x into net->grade, fire, fire_sum.
+ * Returns IT2_OK; IT2_E_RANGE for a non-finite x; IT2_E_NOFIRE when every
+ * firing is 0 (x far outside every set). */
+int fnn_fire(struct fnn *net, const float x[IT2_N_IN]);
+
+/* Q of every output at x. Returns as fnn_fire. */
+int fnn_forward(struct fnn *net, const float x[IT2_N_IN], float q[IT2_N_OUT]);
+
+/* Q_k at x (k < IT2_N_OUT) into *q and its exact gradient into *g.
+ * Returns as fnn_fire, or IT2_E_INVAL for k out of range. */
+int fnn_gradient(struct fnn *net, const float x[IT2_N_IN], unsigned k,
+                 float *q, struct fnn_grad *g);
+
+/* One gradient step on E = e^2 / 2, e = target - Q_a(x), for output a:
+ * theta += eta * e * dQ_a/dtheta for w[a][*] and every set, then spreads
+ * raised to the floor. Writes e (before the step) to *td_error, 0 when Q
+ * could not be computed. Refused when e or any stepped parameter would not
+ * be finite: parameters unchanged, net->refused incremented, IT2_E_RANGE.
+ * Otherwise IT2_OK; IT2_E_NOFIRE (nothing changed, not counted);
+ * IT2_E_INVAL for a out of range. */
+int fnn_update(struct fnn *net, const float x[IT2_N_IN], unsigned a,
+               float target, float *td_error);
+
+/* Bind net to the agent's model interface: its calls and its parameters
+ * (params = &net->p, a blob of that kind) under the name "fnn-q". */
+void fnn_model(struct fnn *net, struct it2_model *model);
+
+#endif /* FNN_H */

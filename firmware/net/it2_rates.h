@@ -1,0 +1,26 @@
+/* Learning rates of the fuzzy networks (shared/spec/model.md, "IT2FNN"),
+ * shared by the type-2 network and its type-1 baseline so that both learn
+ * at the same rates. */
+#ifndef IT2_RATES_H
+#define IT2_RATES_H
+
+#include "net/it2_set.h"
+
+/* Paper's rates: consequent weights, set centres, set spreads. */
+#define IT2_ETA_W 0.5f
+#define IT2_ETA_CENTRE 0.2f
+#define IT2_ETA_SIGMA 0.1f
+
+/* Step sizes of theta += eta * e * dQ/dtheta, and the spread floor. */
+struct it2_rates {
+    float w;          /* consequent weights, > 0 */
+    float centre;     /* centres of every set, >= 0 */
+    float sigma;      /* spread of every set, >= 0 */
+    float sigma_min;  /* spreads never go below this, > 0 (IT2_SIGMA_FLOOR) */
+};
+
+/* The spec's rates and floor. */
+#define IT2_RATES_DEFAULT                                               \
+    { IT2_ETA_W, IT2_ETA_CENTRE, IT2_ETA_SIGMA, IT2_SIGMA_FLOOR }
+
+#endif /* IT2_RATES_H */

@@ -1,0 +1,361 @@
+/* Interval type-2 fuzzy neural network (it2fnn.h). */
+#include <stddef.h>
+
+#include "common/it2_math.h"
+#include "params/it2_blob.h"
+#include "net/it2_rules.h"
+#include "net/it2fnn.h"
+
+#define IN_GOAL (IT2_N_IN - 1) /* the goal angle; the others are distances */
+#define N_GRADES (IT2_N_IN * IT2_SETS)
+
+/* The rule base, chosen here once so the hot path has no branch on it. */
+#if IT2_RULE_BASE == IT2_RULES_GRID
+static void fire_rules(const float *mu, float *f)
+{
+    it2_rules_grid(mu, IT2_SETS, f);
+}
+static void rule_sets(size_t r, size_t sets[IT2_N_IN])
+{
+    it2_rules_grid_sets(r, IT2_SETS, sets);
+}
+#elif IT2_RULE_BASE == IT2_RULES_DIAGONAL
+static void fire_rules(const float *mu, float *f)
+{
+    it2_rules_diagonal(mu, IT2_SETS, f);
+}
+static void rule_sets(size_t r, size_t sets[IT2_N_IN])
+{
+    it2_rules_diagonal_sets(r, IT2_SETS, sets);
+}
+#else
+#error "IT2_RULE_BASE must be IT2_RULES_GRID or IT2_RULES_DIAGONAL"
+#endif
+
+#if IT2_SETS == IT2_EXPERT_SETS
+static void expert_sets(struct it2_set *s, int goal)
+{
+    for (unsigned j = 0; j < IT2_SETS; j++)
+        it2_set_expert(goal, j, &s[j]);
+}
+#else
+/* No table for this many sets: spread them evenly over the input range,
+ * centres uncertain by a tenth of the spacing, sigma half the spacing. */
+static void expert_sets(struct it2_set *s, int goal)
+{
+    float lo = goal ? -1.0f : 0.0f, span = 1.0f - lo;
+    float d = IT2_SETS > 1 ? span / (float)(IT2_SETS - 1) : span;
+
+    for (size_t j = 0; j < IT2_SETS; j++) {
+        float c = IT2_SETS > 1 ? lo + d * (float)j : lo + 0.5f * span;
+        s[j].m1 = c - 0.05f * d;
+        s[j].m2 = c + 0.05f * d;
+        s[j].sigma = 0.5f * d;
+    }
+}
+#endif
+
+void it2fnn_init(struct it2fnn *net, struct it2_rng *rng)
+{
+    for (size_t i = 0; i < IT2_N_IN; i++)
+        expert_sets(net->p.sets[i], i == IN_GOAL);
+    for (size_t k = 0; k < IT2_N_OUT; k++) {
+        for (size_t r = 0; r < IT2_RULES; r++)
+            net->p.w[k][r] = it2_rng_range(rng, -0.01f, 0.01f);
+        km_order_init(net->order[k], IT2_RULES);
+    }
+    net->rates = (struct it2_rates)IT2_RATES_DEFAULT;
+    net->km_algo = KM_ALGO_EIASC;
+    for (size_t r = 0; r < IT2_RULES; r++)
+        net->fire_lo[r] = net->fire_hi[r] = 0.0f;
+    net->refused = 0;
+}
+
+int it2fnn_fire(struct it2fnn *net, const float x[IT2_N_IN])
+{
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        if (!it2_isfinite(x[i]))
+            return IT2_E_RANGE;
+        for (size_t j = 0; j < IT2_SETS; j++) {
+            struct it2_grade g;
+            it2_set_grade(&net->p.sets[i][j], x[i], &g);
+            net->grade_lo[i * IT2_SETS + j] = g.lo;
+            net->grade_hi[i * IT2_SETS + j] = g.hi;
+        }
+    }
+    fire_rules(net->grade_lo, net->fire_lo);
+    fire_rules(net->grade_hi, net->fire_hi);
+    return IT2_OK;
+}
+
+/* Interval [y_l, y_r] of output k over the last firing. */
+static int reduce(struct it2fnn *net, size_t k, struct km_result *res)
+{
+    km_sort(net->p.w[k], net->order[k], IT2_RULES);
+    return km_interval(net->km_algo, net->p.w[k], net->fire_lo,
+                       net->fire_hi, net->order[k], IT2_RULES, res);
+}
+
+int it2fnn_forward(struct it2fnn *net, const float x[IT2_N_IN],
+                   float q[IT2_N_OUT])
+{
+    int err = it2fnn_fire(net, x);
+
+    for (size_t k = 0; err == IT2_OK && k < IT2_N_OUT; k++) {
+        struct km_result res;
+        err = reduce(net, k, &res);
+        q[k] = 0.5f * (res.y_l + res.y_r);
+    }
+    return err;
+}
+
+/* What the backward pass of one output needs from its forward pass. Rule
+ * order[p] takes part in y_l with its upper firing when p < l, else its
+ * lower one, and in y_r with its lower firing when p < r, else its upper. */
+struct bwd {
+    size_t k;               /* the output */
+    const float *w;         /* w[k] */
+    const km_idx_t *order;  /* order[k], w ascending */
+    float y_l, y_r;         /* the interval */
+    float a_l, a_r;         /* 0.5 / S_l, 0.5 / S_r: the firing sums, with
+                               the 1/2 of Q = (y_l + y_r) / 2 folded in */
+    size_t l, r;            /* switch points */
+};
+
+/* Fire at x, reduce output k and fill b. Returns as it2fnn_forward. */
+static int forward_one(struct it2fnn *net, const float x[IT2_N_IN],
+                       size_t k, float *q, struct bwd *b)
+{
+    struct km_result res;
+    float s_l = 0.0f, s_r = 0.0f;
+    int err = it2fnn_fire(net, x);
+
+    if (err == IT2_OK)
+        err = reduce(net, k, &res);
+    if (err < 0)
+        return err;
+    b->k = k;
+    b->w = net->p.w[k];
+    b->order = net->order[k];
+    b->l = res.l;
+    b->r = res.r;
+    for (size_t p = 0; p < IT2_RULES; p++) {
+        size_t rule = b->order[p];
+        s_l += p < b->l ? net->fire_hi[rule] : net->fire_lo[rule];
+        s_r += p < b->r ? net->fire_lo[rule] : net->fire_hi[rule];
+    }
+    /* KM answers with every upper firing > 0 somewhere, yet the firings
+     * one end uses may all have underflowed: no gradient there. */
+    if (!(s_l > 0.0f) || !(s_r > 0.0f))
+        return IT2_E_NOFIRE;
+    b->y_l = res.y_l;
+    b->y_r = res.y_r;
+    b->a_l = 0.5f / s_l;
+    b->a_r = 0.5f / s_r;
+    *q = 0.5f * (res.y_l + res.y_r);
+    return IT2_OK;
+}
+
+/* dQ/dw of the rule in sorted position p: (f_l / S_l + f_r / S_r) / 2. */
+static float weight_grad(const struct it2fnn *net, const struct bwd *b,
+                         size_t p)
+{
+    size_t rule = b->order[p];
+    float f_l = p < b->l ? net->fire_hi[rule] : net->fire_lo[rule];
+    float f_r = p < b->r ? net->fire_lo[rule] : net->fire_hi[rule];
+
+    return f_l * b->a_l + f_r * b->a_r;
+}
+
+/* dQ/d(lower firing) and dQ/d(upper firing) of the rule in sorted
+ * position p, from dy/df = (w - y) / S at each end. */
+static void firing_grad(const struct bwd *b, size_t p, float *g_lo,
+                        float *g_hi)
+{
+    float w = b->w[b->order[p]];
+    float d_l = (w - b->y_l) * b->a_l;
+    float d_r = (w - b->y_r) * b->a_r;
+
+    *g_lo = (p < b->l ? 0.0f : d_l) + (p < b->r ? d_r : 0.0f);
+    *g_hi = (p < b->l ? d_l : 0.0f) + (p < b->r ? 0.0f : d_r);
+}
+
+/* dQ/dmu of every lower and upper grade at the last firing, summed over
+ * the rules that share each set (product rule through the firings). */
+struct grade_grads {
+    float lo[N_GRADES];
+    float hi[N_GRADES];
+};
+
+static void grade_grads(const struct it2fnn *net, const struct bwd *b,
+                        struct grade_grads *gg)
+{
+    for (size_t m = 0; m < N_GRADES; m++)
+        gg->lo[m] = gg->hi[m] = 0.0f;
+    for (size_t p = 0; p < IT2_RULES; p++) {
+        size_t sets[IT2_N_IN];
+        float o_lo[IT2_N_IN], o_hi[IT2_N_IN], g_lo, g_hi;
+
+        firing_grad(b, p, &g_lo, &g_hi);
+        rule_sets(b->order[p], sets);
+        it2_rules_others(net->grade_lo, IT2_SETS, sets, o_lo);
+        it2_rules_others(net->grade_hi, IT2_SETS, sets, o_hi);
+        for (size_t i = 0; i < IT2_N_IN; i++) {
+            gg->lo[i * IT2_SETS + sets[i]] += g_lo * o_lo[i];
+            gg->hi[i * IT2_SETS + sets[i]] += g_hi * o_hi[i];
+        }
+    }
+}
+
+/* dQ/d(m1, m2, sigma) of set j of input i: its grade gradients through
+ * the membership branch that x selects. */
+static void set_grad(const struct it2fnn *net, const float x[IT2_N_IN],
+                     const struct grade_grads *gg, size_t i, size_t j,
+                     struct it2_set *g)
+{
+    struct it2_grade gr;
+    struct it2_grade_deriv d;
+    float a_lo = gg->lo[i * IT2_SETS + j], a_hi = gg->hi[i * IT2_SETS + j];
+
+    it2_set_grade_deriv(&net->p.sets[i][j], x[i], &gr, &d);
+    g->m1 = a_lo * d.lo.m1 + a_hi * d.hi.m1;
+    g->m2 = a_lo * d.lo.m2 + a_hi * d.hi.m2;
+    g->sigma = a_lo * d.lo.sigma + a_hi * d.hi.sigma;
+}
+
+int it2fnn_gradient(struct it2fnn *net, const float x[IT2_N_IN], unsigned k,
+                    float *q, struct it2fnn_grad *g)
+{
+    struct bwd b;
+    struct grade_grads gg;
+    int err;
+
+    if (k >= IT2_N_OUT)
+        return IT2_E_INVAL;
+    err = forward_one(net, x, k, q, &b);
+    if (err < 0)
+        return err;
+    for (size_t p = 0; p < IT2_RULES; p++)
+        g->w[b.order[p]] = weight_grad(net, &b, p);
+    grade_grads(net, &b, &gg);
+    for (size_t i = 0; i < IT2_N_IN; i++)
+        for (size_t j = 0; j < IT2_SETS; j++)
+            set_grad(net, x, &gg, i, j, &g->sets[i][j]);
+    return IT2_OK;
+}
+
+/* Set j of input i after the step of error e, unconstrained, into *out
+ * (which may be that set itself). */
+static void stepped_set(const struct it2fnn *net, const float x[IT2_N_IN],
+                        const struct grade_grads *gg, float e, size_t i,
+                        size_t j, struct it2_set *out)
+{
+    const struct it2_set *s = &net->p.sets[i][j];
+    struct it2_set g;
+
+    set_grad(net, x, gg, i, j, &g);
+    out->m1 = s->m1 + net->rates.centre * e * g.m1;
+    out->m2 = s->m2 + net->rates.centre * e * g.m2;
+    out->sigma = s->sigma + net->rates.sigma * e * g.sigma;
+}
+
+/* 1 if every parameter stays finite after the step of error e. Gradients
+ * are recomputed rather than stored: a rule-sized array, or a copy of
+ * every set, would not fit the stack budget. */
+static int step_is_finite(const struct it2fnn *net, const float x[IT2_N_IN],
+                          const struct bwd *b, const struct grade_grads *gg,
+                          float e)
+{
+    float ew = net->rates.w * e;
+    int ok = 1;
+
+    for (size_t p = 0; p < IT2_RULES; p++)
+        ok &= it2_isfinite(b->w[b->order[p]] + ew * weight_grad(net, b, p));
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < IT2_SETS; j++) {
+            struct it2_set s;
+            stepped_set(net, x, gg, e, i, j, &s);
+            ok &= it2_isfinite(s.m1) & it2_isfinite(s.m2) &
+                  it2_isfinite(s.sigma);
+        }
+    }
+    return ok;
+}
+
+/* The step itself. A set's gradient reads only its own old values and
+ * the grade gradients of the firing, so each set is stepped in place. */
+static void apply_step(struct it2fnn *net, const float x[IT2_N_IN],
+                       const struct bwd *b, const struct grade_grads *gg,
+                       float e)
+{
+    float ew = net->rates.w * e;
+    float *w = net->p.w[b->k];
+
+    /* weight_grad reads only firings, never w: safe to write as we go. */
+    for (size_t p = 0; p < IT2_RULES; p++)
+        w[b->order[p]] += ew * weight_grad(net, b, p);
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < IT2_SETS; j++) {
+            struct it2_set *s = &net->p.sets[i][j];
+            stepped_set(net, x, gg, e, i, j, s);
+            it2_set_constrain(s, net->rates.sigma_min);
+        }
+    }
+}
+
+/* Count and report a refused step; the parameters are untouched. */
+static int refuse(struct it2fnn *net)
+{
+    net->refused++;
+    return IT2_E_RANGE;
+}
+
+int it2fnn_update(struct it2fnn *net, const float x[IT2_N_IN], unsigned a,
+                  float target, float *td_error)
+{
+    struct bwd b;
+    struct grade_grads gg;
+    float q, e;
+    int err;
+
+    *td_error = 0.0f;
+    if (a >= IT2_N_OUT)
+        return IT2_E_INVAL;
+    err = forward_one(net, x, a, &q, &b);
+    if (err == IT2_E_RANGE)
+        return refuse(net); /* a non-finite x: e would not be finite */
+    if (err < 0)
+        return err;
+    e = target - q;
+    *td_error = e;
+    if (!it2_isfinite(e))
+        return refuse(net);
+    grade_grads(net, &b, &gg);
+    if (!step_is_finite(net, x, &b, &gg, e))
+        return refuse(net);
+    apply_step(net, x, &b, &gg, e);
+    return IT2_OK;
+}
+
+static int model_forward(void *net, const float x[IT2_N_IN],
+                         float q[IT2_N_OUT])
+{
+    return it2fnn_forward(net, x, q);
+}
+
+static int model_update(void *net, const float x[IT2_N_IN], unsigned a,
+                        float target, float *td_error)
+{
+    return it2fnn_update(net, x, a, target, td_error);
+}
+
+void it2fnn_model(struct it2fnn *net, struct it2_model *model)
+{
+    model->name = "it2fnn-q";
+    model->net = net;
+    model->forward = model_forward;
+    model->update = model_update;
+    model->params = &net->p;
+    model->params_size = sizeof net->p;
+    model->kind = IT2_BLOB_IT2FNN;
+}
