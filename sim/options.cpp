@@ -1,0 +1,143 @@
+#include "options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace it2sim {
+
+namespace {
+
+const char kUsage[] =
+    "usage: it2sim --map FILE [--lcm URL] [--episodes N] [--seed S] [--noise F]\n"
+    "              [--max-steps N] [--realtime] [--peer-timeout S] [--out FILE] [--quiet]\n"
+    "       it2sim --map FILE --check\n"
+    "\n"
+    "Box2D simulator for it2nav, in lockstep with a controller over LCM: N training\n"
+    "episodes, then one greedy evaluation episode. See docs/simulator.md.\n"
+    "\n"
+    "  --map FILE        map (JSON)\n"
+    "  --lcm URL         LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)\n"
+    "  --episodes N      training episodes, >= 0 (default 100)\n"
+    "  --seed S          seed of the sensor noise (default 1)\n"
+    "  --noise F         multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)\n"
+    "  --max-steps N     steps per episode before a timeout (default 2000)\n"
+    "  --realtime        pace one step per 0.1 s of wall time\n"
+    "  --peer-timeout S  give up after S s without a motor command (default 5)\n"
+    "  --out FILE        write the run's results as JSON\n"
+    "  --quiet           no progress lines on stdout\n"
+    "  --check           only load and check the map\n"
+    "\n"
+    "Exit status: 0 done, 1 runtime failure, 2 bad usage or bad map, 3 controller silent.\n";
+
+int usage_error(const char* what, const char* arg)
+{
+    std::fprintf(stderr, "error: it2sim: %s%s%s\n%s", what, arg ? ": " : "", arg ? arg : "",
+                 "try 'it2sim --help'\n");
+    return 2;
+}
+
+bool parse_double(const char* s, double lo, double hi, double* out)
+{
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+bool parse_long(const char* s, long long lo, long long hi, long long* out)
+{
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(s, &end, 10);
+    if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+}  // namespace
+
+int parse_options(int argc, char** argv, Options* opt)
+{
+    for (int i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+        auto take_string = [&](std::string* dst) {
+            const char* v = value();
+            if (v) {
+                *dst = v;
+            }
+            return v != nullptr;
+        };
+        long long n = 0;
+        double d = 0.0;
+        if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (std::strcmp(a, "--realtime") == 0) {
+            opt->realtime = true;
+        } else if (std::strcmp(a, "--quiet") == 0) {
+            opt->quiet = true;
+        } else if (std::strcmp(a, "--check") == 0) {
+            opt->check = true;
+        } else if (std::strcmp(a, "--map") == 0) {
+            if (!take_string(&opt->map_path)) {
+                return usage_error("missing value after", a);
+            }
+        } else if (std::strcmp(a, "--lcm") == 0) {
+            if (!take_string(&opt->lcm_url)) {
+                return usage_error("missing value after", a);
+            }
+        } else if (std::strcmp(a, "--out") == 0) {
+            if (!take_string(&opt->out_path)) {
+                return usage_error("missing value after", a);
+            }
+        } else if (std::strcmp(a, "--episodes") == 0) {
+            const char* v = value();
+            if (!v || !parse_long(v, 0, 1000000, &n)) {
+                return usage_error("--episodes needs an integer 0..1000000, got", v ? v : "nothing");
+            }
+            opt->episodes = static_cast<int>(n);
+        } else if (std::strcmp(a, "--max-steps") == 0) {
+            const char* v = value();
+            if (!v || !parse_long(v, 1, 100000000, &n)) {
+                return usage_error("--max-steps needs an integer >= 1, got", v ? v : "nothing");
+            }
+            opt->max_steps = static_cast<int>(n);
+        } else if (std::strcmp(a, "--seed") == 0) {
+            const char* v = value();
+            if (!v || !parse_long(v, 0, INT64_MAX, &n)) {
+                return usage_error("--seed needs a non-negative integer, got", v ? v : "nothing");
+            }
+            opt->seed = static_cast<uint64_t>(n);
+        } else if (std::strcmp(a, "--noise") == 0) {
+            const char* v = value();
+            if (!v || !parse_double(v, 0.0, 0.999, &d)) {
+                return usage_error("--noise needs a fraction 0 <= F < 1, got", v ? v : "nothing");
+            }
+            opt->noise = d;
+        } else if (std::strcmp(a, "--peer-timeout") == 0) {
+            const char* v = value();
+            if (!v || !parse_double(v, 0.01, 86400.0, &d)) {
+                return usage_error("--peer-timeout needs seconds > 0, got", v ? v : "nothing");
+            }
+            opt->peer_timeout_s = d;
+        } else {
+            return usage_error("unknown argument", a);
+        }
+    }
+    if (opt->map_path.empty()) {
+        return usage_error("--map FILE is required", nullptr);
+    }
+    return -1;
+}
+
+}  // namespace it2sim

@@ -1,0 +1,27 @@
+// Command line of it2sim.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace it2sim {
+
+struct Options {
+    std::string map_path;
+    std::string lcm_url;        // "" = LCM's default
+    int episodes = 100;         // training episodes before the greedy one
+    uint64_t seed = 1;
+    double noise = 0.0;         // fraction, [0, 1)
+    int max_steps = 2000;       // per episode, then a timeout
+    bool realtime = false;      // one step per dt of wall time
+    double peer_timeout_s = 5.0;
+    std::string out_path;       // "" = no --out
+    bool quiet = false;
+    bool check = false;         // load and check the map, then exit
+};
+
+// Parses argv into opt. Returns -1 to go on, or an exit status (0 after
+// --help, 2 after a usage error, with the message printed).
+int parse_options(int argc, char** argv, Options* opt);
+
+}  // namespace it2sim

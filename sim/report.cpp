@@ -1,0 +1,89 @@
+#include "record.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+namespace it2sim {
+
+const char* outcome_name(Outcome o)
+{
+    switch (o) {
+    case Outcome::goal: return "goal";
+    case Outcome::collision: return "collision";
+    case Outcome::timeout: return "timeout";
+    case Outcome::none: break;
+    }
+    return "none";
+}
+
+namespace {
+
+std::string num(double v)
+{
+    if (!std::isfinite(v)) {
+        return "null";  // JSON has no inf/nan
+    }
+    if (v == 0.0) {
+        v = 0.0;  // no "-0"
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+std::string episode_fields(const EpisodeRecord& e)
+{
+    return "\"outcome\": \"" + std::string(outcome_name(e.outcome)) +
+           "\", \"steps\": " + std::to_string(e.steps) + ", \"reward\": " + num(e.reward) +
+           ", \"sim_time_s\": " + num(e.sim_time_s);
+}
+
+std::string render(const RunInfo& info, const RunRecord& run)
+{
+    std::string s = "{\n";
+    s += "  \"map\": " + nlohmann::json(info.map_path).dump() + ",\n";
+    s += "  \"seed\": " + std::to_string(info.seed) + ",\n";
+    s += "  \"noise\": " + num(info.noise) + ",\n";
+    s += "  \"max_steps\": " + std::to_string(info.max_steps) + ",\n";
+    s += "  \"complete\": " + std::string(run.complete ? "true" : "false") + ",\n";
+    s += "  \"episodes\": [";
+    for (size_t i = 0; i < run.episodes.size(); ++i) {
+        const EpisodeRecord& e = run.episodes[i];
+        s += i ? ",\n" : "\n";
+        s += "    {\"index\": " + std::to_string(e.index) + ", " + episode_fields(e) + "}";
+    }
+    s += run.episodes.empty() ? "],\n" : "\n  ],\n";
+    s += "  \"first_goal_episode\": " +
+         (run.first_goal_episode ? std::to_string(*run.first_goal_episode) : "null") + ",\n";
+    if (!run.eval) {
+        s += "  \"eval\": null\n}\n";
+        return s;
+    }
+    const EvalRecord& ev = *run.eval;
+    s += "  \"eval\": {" + episode_fields(ev.episode) + ",\n";
+    s += "    \"path_length_m\": " + num(ev.path_length_m) +
+         ", \"min_clearance_m\": " + num(ev.min_clearance_m) + ",\n";
+    s += "    \"path\": [";
+    for (size_t i = 0; i < ev.path.size(); ++i) {
+        s += (i ? ", [" : "[") + num(ev.path[i].x) + ", " + num(ev.path[i].y) + "]";
+    }
+    s += "]}\n}\n";
+    return s;
+}
+
+}  // namespace
+
+bool write_report(const std::string& path, const RunInfo& info, const RunRecord& run)
+{
+    const std::string text = render(info, run);
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) {
+        return false;
+    }
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    return std::fclose(f) == 0 && ok;
+}
+
+}  // namespace it2sim

@@ -1,0 +1,55 @@
+// The robot: a disc on differential drive, held in the world as a kinematic
+// body that is placed, never simulated (a kinematic body reports no contacts
+// with static ones, so collisions are tested geometrically).
+#pragma once
+
+#include <box2d/box2d.h>
+
+#include "geometry.hpp"
+#include "world.hpp"
+
+namespace it2sim {
+
+// What one control step did.
+struct Move {
+    bool collision = false;     // the disc overlapped an obstacle or wall; stopped there
+    bool goal_reached = false;  // the centre came within the goal radius; stopped there
+    double v_mps = 0.0;         // commanded forward speed
+    double omega_radps = 0.0;   // commanded turn rate, CCW positive
+    double length_m = 0.0;      // path length of the centre over the step
+    double min_clearance_m = 0.0;  // smallest surface-to-obstacle distance over the step
+};
+
+class Robot {
+public:
+    static constexpr double kRadius = 0.2;     // metres
+    static constexpr double kWheelBase = 0.4;  // metres
+    static constexpr double kMaxSubstep = 0.02;  // metres of travel per collision test
+    static constexpr int kMinSubsteps = 10;
+
+    Robot(World& world, Pose start);
+    Robot(const Robot&) = delete;
+    Robot& operator=(const Robot&) = delete;
+
+    void place(Pose p);
+    const Pose& pose() const { return pose_; }
+    const b2Fixture* fixture() const { return fixture_; }
+
+    // Distance from the body surface to the nearest obstacle or wall,
+    // metres; negative when overlapping (down to -kRadius).
+    double clearance() const;
+
+    // Holds wheel speeds left/right (m/s) for dt seconds along the exact
+    // arc, tested in sub-steps of at most kMaxSubstep (and at least
+    // kMinSubsteps); stops at the first sub-step that collides or reaches
+    // the goal (collision wins when both).
+    Move drive(double left_mps, double right_mps, double dt, Point goal, double goal_radius);
+
+private:
+    World& world_;
+    b2Body* body_ = nullptr;        // owned by the world
+    b2Fixture* fixture_ = nullptr;  // owned by body_
+    Pose pose_;
+};
+
+}  // namespace it2sim

@@ -1,0 +1,40 @@
+#include "sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace it2sim {
+
+namespace {
+constexpr uint64_t kNoiseStream = 0x6e6f697365ULL;  // "noise"
+}
+
+RangeSensor::RangeSensor(const World& world, double noise, uint64_t seed)
+    : world_(world), noise_(noise), rng_(seed, kNoiseStream)
+{
+}
+
+double RangeSensor::beam_angle(int i)
+{
+    return (-90.0 + i * 180.0 / (kBeams - 1)) * kPi / 180.0;
+}
+
+std::array<float, RangeSensor::kBeams> RangeSensor::read(const Robot& robot)
+{
+    const Pose& p = robot.pose();
+    const double reach = Robot::kRadius + kRange;
+    std::array<float, kBeams> out{};
+    for (int i = 0; i < kBeams; ++i) {
+        const double a = p.theta + beam_angle(i);
+        const Point to{p.x + reach * std::cos(a), p.y + reach * std::sin(a)};
+        const double f = world_.ray_fraction({p.x, p.y}, to, robot.fixture());
+        double r = std::clamp(f * reach - Robot::kRadius, 0.0, kRange);
+        if (noise_ > 0.0) {
+            r = std::max(0.0, r * (1.0 + rng_.uniform(-noise_, noise_)));
+        }
+        out[static_cast<size_t>(i)] = static_cast<float>(r);
+    }
+    return out;
+}
+
+}  // namespace it2sim

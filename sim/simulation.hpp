@@ -1,0 +1,56 @@
+// The episode loop: frames out, commands in, one control step per answer;
+// training episodes, then one greedy evaluation, then the done frames.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+
+#include "link.hpp"
+#include "map.hpp"
+#include "options.hpp"
+#include "record.hpp"
+#include "robot.hpp"
+#include "sensors.hpp"
+
+namespace it2sim {
+
+class Simulation {
+public:
+    static constexpr double kDt = 0.1;            // control period, seconds
+    static constexpr int64_t kDtMicros = 100000;  // kDt in utime units
+    static constexpr double kGoalRadius = 0.3;    // metres, centre to goal
+    static constexpr double kResendS = 0.2;       // republish an unanswered frame after this
+    static constexpr int kDoneRepeats = 3;        // the done frame gets no answer: send it thrice
+
+    Simulation(const Options& opt, const Map& map, Robot& robot, RangeSensor& sensor, Link& link);
+
+    // Returns the exit status: 0 when every episode ran, 3 when the
+    // controller fell silent (the error line already printed).
+    int run();
+
+    const RunRecord& record() const { return record_; }
+
+private:
+    bool run_episode(int index, bool eval);
+    it2nav::sensor_frame_t make_frame(int episode, int step, bool eval, Outcome flag);
+    it2nav::robot_pose_t make_pose(const it2nav::sensor_frame_t& frame, const Move& last) const;
+    void publish_event(int8_t kind, const EpisodeRecord& e, bool eval);
+    void print_progress(const EpisodeRecord& e, bool eval, const EvalRecord* ev) const;
+    void pace();
+
+    const Options& opt_;
+    const Map& map_;
+    Robot& robot_;
+    RangeSensor& sensor_;
+    Link& link_;
+
+    int32_t next_seq_ = 0;
+    int32_t next_event_seq_ = 0;
+    int64_t sim_steps_ = 0;  // moves since the run began: utime = sim_steps_ * kDtMicros
+    int goals_ = 0;          // training episodes that reached the goal
+    RunRecord record_;
+    bool paced_ = false;
+    std::chrono::steady_clock::time_point next_due_;
+};
+
+}  // namespace it2sim
