@@ -1,0 +1,410 @@
+/* The type-1 FNN-Q baseline: initial sets, firing, the weighted average,
+ * its gradient against a double-precision reference, and the learning step
+ * with its floor and refusals. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "net/fnn.h"
+#include "net/it2_set.h"
+#include "net_fd.h"
+
+#define N_SET_PARAMS (2 * IT2_N_IN * FNN_SETS)
+#define N_PARAMS (N_SET_PARAMS + FNN_RULES)
+#define DIAGONAL (FNN_RULE_BASE == IT2_RULES_DIAGONAL)
+
+/* 26 KiB of weights: static, reinitialised by every test. */
+static struct fnn net;
+static struct fnn_grad grad;
+static double theta[N_PARAMS], gtheta[N_PARAMS], fd[N_PARAMS];
+
+static void init(uint32_t seed)
+{
+    struct it2_rng rng;
+    it2_rng_seed(&rng, seed);
+    fnn_init(&net, &rng);
+}
+
+static void randomise(struct it2_rng *rng)
+{
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < FNN_SETS; j++) {
+            net.p.sets[i][j].c += it2_rng_range(rng, -0.05f, 0.05f);
+            net.p.sets[i][j].sigma = it2_rng_range(rng, 0.08f, 0.3f);
+        }
+    }
+    for (size_t k = 0; k < IT2_N_OUT; k++)
+        for (size_t r = 0; r < FNN_RULES; r++)
+            net.p.w[k][r] = it2_rng_range(rng, -1.0f, 1.0f);
+}
+
+static void random_x(struct it2_rng *rng, float x[IT2_N_IN])
+{
+    for (size_t i = 0; i < IT2_N_IN - 1; i++)
+        x[i] = it2_rng_uniform(rng);
+    x[IT2_N_IN - 1] = it2_rng_range(rng, -1.0f, 1.0f);
+}
+
+/* theta of output k, and a gradient, in the layout of net_fd.h. */
+static void pack(unsigned k, const struct fnn_grad *g)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < FNN_SETS; j++) {
+            gtheta[n] = g->sets[i][j].c;
+            theta[n++] = net.p.sets[i][j].c;
+            gtheta[n] = g->sets[i][j].sigma;
+            theta[n++] = net.p.sets[i][j].sigma;
+        }
+    }
+    for (size_t r = 0; r < FNN_RULES; r++) {
+        gtheta[n] = g->w[r];
+        theta[n++] = net.p.w[k][r];
+    }
+}
+
+static struct net_fd_fuzzy ctx_at(const float x[IT2_N_IN])
+{
+    struct net_fd_fuzzy c = {FNN_SETS, DIAGONAL, {0}};
+    for (size_t i = 0; i < IT2_N_IN; i++)
+        c.x[i] = x[i];
+    return c;
+}
+
+static float q_of(const float x[IT2_N_IN], unsigned k)
+{
+    float q[IT2_N_OUT];
+    assert_int_equal(fnn_forward(&net, x, q), IT2_OK);
+    return q[k];
+}
+
+static void test_init_sets_follow_the_spec(void **state)
+{
+    init(1u);
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        int goal = i == IT2_N_IN - 1;
+        for (unsigned j = 0; j < FNN_SETS; j++) {
+            const struct fnn_set *s = &net.p.sets[i][j];
+#if FNN_SETS == 3
+            /* the midpoints of the IT2 expertise sets' centres */
+            struct it2_set e;
+            it2_set_expert(goal, j, &e);
+            assert_true(fabsf(s->c - 0.5f * (e.m1 + e.m2)) <= 1e-7f);
+            assert_true(s->sigma == e.sigma);
+#else
+            /* 6 sets: 0, 0.2, .., 1 sigma 0.1; -1, -0.6, .., 1 sigma 0.2 */
+            double lo = goal ? -1.0 : 0.0, d = (1.0 - lo) / (FNN_SETS - 1);
+            assert_true(fabs(s->c - (lo + d * j)) <= 1e-6);
+            assert_true(fabs(s->sigma - 0.5 * d) <= 1e-7);
+#endif
+        }
+    }
+#if FNN_SETS == 6
+    assert_true(fabsf(net.p.sets[0][1].c - 0.2f) < 1e-6f && net.p.sets[0][1].sigma == 0.1f);
+    assert_true(fabsf(net.p.sets[3][1].c + 0.6f) < 1e-6f && net.p.sets[3][5].c == 1.0f);
+#endif
+}
+
+static void test_init_weights_are_uniform_within_a_hundredth(void **state)
+{
+    double sum = 0.0;
+    float lo = 1.0f, hi = -1.0f;
+    init(2u);
+    for (size_t k = 0; k < IT2_N_OUT; k++) {
+        for (size_t r = 0; r < FNN_RULES; r++) {
+            float w = net.p.w[k][r];
+            assert_true(w >= -0.01f && w <= 0.01f);
+            lo = fminf(lo, w);
+            hi = fmaxf(hi, w);
+            sum += w;
+        }
+    }
+    assert_true(lo < -0.0099f && hi > 0.0099f);
+    /* sd of the mean: 0.01 / sqrt(3 n); 5 sd */
+    assert_true(fabs(sum / (IT2_N_OUT * FNN_RULES)) <
+                5 * 0.01 / sqrt(3.0 * IT2_N_OUT * FNN_RULES));
+    assert_true(net.rates.w == 0.5f && net.rates.centre == 0.2f);
+    assert_true(net.rates.sigma == 0.1f && net.rates.sigma_min == 0.05f);
+    assert_int_equal(net.refused, 0);
+}
+
+static void test_same_seed_gives_identical_parameters(void **state)
+{
+    static struct fnn_params first;
+    init(42u);
+    first = net.p;
+    init(42u);
+    assert_memory_equal(&first, &net.p, sizeof first);
+    init(43u);
+    assert_memory_not_equal(&first.w, &net.p.w, sizeof first.w);
+}
+
+static void test_firing_is_the_product_of_the_rule_sets(void **state)
+{
+    struct it2_rng rng;
+    float x[IT2_N_IN];
+    double sum = 0.0;
+    it2_rng_seed(&rng, 3u);
+    init(3u);
+    random_x(&rng, x);
+    assert_int_equal(fnn_fire(&net, x), IT2_OK);
+    for (size_t r = 0; r < FNN_RULES; r++) {
+        double f = 1.0;
+        for (size_t i = 0; i < IT2_N_IN; i++) {
+            const struct fnn_set *s =
+                &net.p.sets[i][net_fd_rule_set(r, FNN_SETS, DIAGONAL, i)];
+            f *= it2_gauss(s->c, s->sigma, x[i]);
+        }
+        /* three float products (< 1.8e-7 relative), subnormals absolute */
+        assert_true(fabs(net.fire[r] - f) <= 2e-7 * f + FLT_MIN);
+        sum += f;
+    }
+    assert_true(fabs(net.fire_sum - sum) <= 1e-5 * sum);
+}
+
+static void test_q_is_the_firing_weighted_average_of_the_weights(void **state)
+{
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 4u);
+    for (int c = 0; c < 6; c++) {
+        float x[IT2_N_IN], q[IT2_N_OUT];
+        init(4u + (uint32_t)c);
+        randomise(&rng);
+        random_x(&rng, x);
+        assert_int_equal(fnn_forward(&net, x, q), IT2_OK);
+        for (unsigned k = 0; k < IT2_N_OUT; k++) {
+            struct net_fd_fuzzy ctx = ctx_at(x);
+            pack(k, &grad);
+            assert_true(fabs(q[k] - net_fd_fnn_q(theta, &ctx, NULL)) < 2e-6);
+        }
+    }
+}
+
+/* As for the IT2FNN: the float gradient's error scales with the largest
+ * component of its group; measured worst 1.3e-6 (sets) and 7.4e-7
+ * (weights) of it over 6 cases; double differences good to ~1e-9. */
+#define GRAD_TOL 2e-5
+
+static void check_gradient(unsigned k, const float x[IT2_N_IN])
+{
+    struct net_fd_fuzzy ctx = ctx_at(x);
+    double max_s = 0.0, max_w = 0.0;
+    float q;
+
+    assert_int_equal(fnn_gradient(&net, x, k, &q, &grad), IT2_OK);
+    assert_true(q == q_of(x, k));
+    pack(k, &grad);
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        /* smooth everywhere: no switch points in a type-1 network */
+        assert_true(net_fd_central(net_fd_fnn_q, &ctx, theta, i, 1e-6, &fd[i]));
+        if (i < N_SET_PARAMS)
+            max_s = fmax(max_s, fabs(fd[i]));
+        else
+            max_w = fmax(max_w, fabs(fd[i]));
+    }
+    assert_true(max_s > 0.0 && max_w > 0.0);
+    for (size_t i = 0; i < N_PARAMS; i++)
+        assert_true(fabs(gtheta[i] - fd[i]) <=
+                    GRAD_TOL * (i < N_SET_PARAMS ? max_s : max_w));
+}
+
+static void test_gradient_matches_central_differences_in_double(void **state)
+{
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 5u);
+    for (int c = 0; c < 4; c++) {
+        float x[IT2_N_IN];
+        init(50u + (uint32_t)c);
+        if (c % 2)
+            randomise(&rng);
+        random_x(&rng, x);
+        check_gradient((unsigned)c % IT2_N_OUT, x);
+    }
+}
+
+/* One update at x towards target; 1 if (target - Q(x))^2 went down. */
+static int update_reduces_error(const float x[IT2_N_IN], unsigned a,
+                                float target)
+{
+    float e, before = target - q_of(x, a);
+    assert_int_equal(fnn_update(&net, x, a, target, &e), IT2_OK);
+    assert_true(e == before);
+    float after = target - q_of(x, a);
+    return after * after < before * before;
+}
+
+static void test_update_reduces_the_squared_error_at_that_input(void **state)
+{
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 6u);
+    for (int c = 0; c < 20; c++) {
+        float x[IT2_N_IN];
+        unsigned a = (unsigned)c % IT2_N_OUT;
+        init(60u + (uint32_t)c);
+        random_x(&rng, x);
+        assert_true(update_reduces_error(x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
+    }
+}
+
+static void test_update_at_small_rates_reduces_the_error_anywhere(void **state)
+{
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 7u);
+    for (int c = 0; c < 20; c++) {
+        float x[IT2_N_IN];
+        unsigned a = (unsigned)c % IT2_N_OUT;
+        init(70u + (uint32_t)c);
+        randomise(&rng);
+        net.rates.w *= 0.01f;
+        net.rates.centre *= 0.01f;
+        net.rates.sigma *= 0.01f;
+        random_x(&rng, x);
+        assert_true(update_reduces_error(x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
+    }
+}
+
+static void test_update_step_is_eta_times_error_times_gradient(void **state)
+{
+    static struct fnn_params old;
+    struct it2_rng rng;
+    float x[IT2_N_IN], q, e;
+    it2_rng_seed(&rng, 8u);
+    init(8u);
+    randomise(&rng);
+    random_x(&rng, x);
+    old = net.p;
+    assert_int_equal(fnn_gradient(&net, x, 1, &q, &grad), IT2_OK);
+    assert_int_equal(fnn_update(&net, x, 1, q + 0.1f, &e), IT2_OK);
+    for (unsigned k = 0; k < IT2_N_OUT; k++) {
+        for (size_t r = 0; r < FNN_RULES; r++) {
+            float want = k == 1 ? old.w[k][r] + net.rates.w * e * grad.w[r] : old.w[k][r];
+            assert_true(fabsf(net.p.w[k][r] - want) <= 1e-7f);
+        }
+    }
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < FNN_SETS; j++) {
+            float ec = net.rates.centre * e, es = net.rates.sigma * e;
+            assert_true(fabsf(net.p.sets[i][j].c - (old.sets[i][j].c + ec * grad.sets[i][j].c)) <= 1e-7f);
+            assert_true(fabsf(net.p.sets[i][j].sigma - (old.sets[i][j].sigma + es * grad.sets[i][j].sigma)) <= 1e-7f);
+        }
+    }
+}
+
+static void test_update_raises_sigma_to_the_floor(void **state)
+{
+    float x[IT2_N_IN] = {0.25f, 0.45f, 0.8f, -0.3f}, q, e;
+    size_t bi = 0, bj = 0;
+    init(9u);
+    assert_int_equal(fnn_gradient(&net, x, 0, &q, &grad), IT2_OK);
+    for (size_t i = 0; i < IT2_N_IN; i++)
+        for (size_t j = 0; j < FNN_SETS; j++)
+            if (fabsf(grad.sets[i][j].sigma) > fabsf(grad.sets[bi][bj].sigma)) {
+                bi = i;
+                bj = j;
+            }
+    float d = grad.sets[bi][bj].sigma, err = d > 0.0f ? -1.0f : 1.0f;
+    struct fnn_set *s = &net.p.sets[bi][bj];
+    net.rates.sigma = 10.0f * s->sigma / fabsf(d);
+    assert_true(s->sigma + net.rates.sigma * err * d < 0.0f);
+    assert_int_equal(fnn_update(&net, x, 0, q + err, &e), IT2_OK);
+    assert_true(s->sigma == IT2_SIGMA_FLOOR);
+}
+
+static void test_non_finite_target_is_refused_and_counted(void **state)
+{
+    static struct fnn_params old;
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, e;
+    init(10u);
+    old = net.p;
+    assert_int_equal(fnn_update(&net, x, 0, NAN, &e), IT2_E_RANGE);
+    assert_int_equal(fnn_update(&net, x, 1, -INFINITY, &e), IT2_E_RANGE);
+    assert_memory_equal(&old, &net.p, sizeof old);
+    assert_int_equal(net.refused, 2);
+}
+
+static void test_step_too_large_is_refused_with_old_parameters(void **state)
+{
+    static struct fnn_params old;
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, e;
+    init(11u);
+    old = net.p;
+    net.rates.centre = FLT_MAX;
+    assert_int_equal(fnn_update(&net, x, 2, 1e3f, &e), IT2_E_RANGE);
+    assert_true(isfinite(e));
+    assert_memory_equal(&old, &net.p, sizeof old);
+    assert_int_equal(net.refused, 1);
+}
+
+static void test_non_finite_input_is_refused_and_counted(void **state)
+{
+    static struct fnn_params old;
+    float x[IT2_N_IN] = {INFINITY, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], e = 1.0f;
+    init(12u);
+    old = net.p;
+    assert_int_equal(fnn_forward(&net, x, q), IT2_E_RANGE);
+    assert_int_equal(fnn_update(&net, x, 0, 0.1f, &e), IT2_E_RANGE);
+    assert_true(e == 0.0f);
+    assert_memory_equal(&old, &net.p, sizeof old);
+    assert_int_equal(net.refused, 1);
+}
+
+static void test_input_outside_every_set_reports_no_firing(void **state)
+{
+    float x[IT2_N_IN] = {0.2f, -1e4f, 0.9f, 0.3f}, q[IT2_N_OUT], e;
+    init(13u);
+    assert_int_equal(fnn_forward(&net, x, q), IT2_E_NOFIRE);
+    assert_int_equal(fnn_update(&net, x, 0, 0.1f, &e), IT2_E_NOFIRE);
+    assert_int_equal(net.refused, 0);
+}
+
+static void test_output_index_out_of_range_is_invalid(void **state)
+{
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q, e;
+    init(14u);
+    assert_int_equal(fnn_gradient(&net, x, IT2_N_OUT, &q, &grad), IT2_E_INVAL);
+    assert_int_equal(fnn_update(&net, x, IT2_N_OUT, 0.0f, &e), IT2_E_INVAL);
+}
+
+static void test_model_binding_calls_the_network(void **state)
+{
+    struct it2_model m;
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], e;
+    init(15u);
+    fnn_model(&net, &m);
+    assert_string_equal(m.name, "fnn-q");
+    assert_ptr_equal(m.net, &net);
+    assert_ptr_equal(m.params, &net.p);
+    assert_int_equal(m.params_size, sizeof net.p);
+    assert_int_equal(m.forward(m.net, x, q), IT2_OK);
+    assert_true(q[4] == q_of(x, 4));
+    assert_int_equal(m.update(m.net, x, 4, q[4] - 0.5f, &e), IT2_OK);
+    assert_true(e == -0.5f && q_of(x, 4) < q[4]);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_sets_follow_the_spec),
+        cmocka_unit_test(test_init_weights_are_uniform_within_a_hundredth),
+        cmocka_unit_test(test_same_seed_gives_identical_parameters),
+        cmocka_unit_test(test_firing_is_the_product_of_the_rule_sets),
+        cmocka_unit_test(test_q_is_the_firing_weighted_average_of_the_weights),
+        cmocka_unit_test(test_gradient_matches_central_differences_in_double),
+        cmocka_unit_test(test_update_reduces_the_squared_error_at_that_input),
+        cmocka_unit_test(test_update_at_small_rates_reduces_the_error_anywhere),
+        cmocka_unit_test(test_update_step_is_eta_times_error_times_gradient),
+        cmocka_unit_test(test_update_raises_sigma_to_the_floor),
+        cmocka_unit_test(test_non_finite_target_is_refused_and_counted),
+        cmocka_unit_test(test_step_too_large_is_refused_with_old_parameters),
+        cmocka_unit_test(test_non_finite_input_is_refused_and_counted),
+        cmocka_unit_test(test_input_outside_every_set_reports_no_firing),
+        cmocka_unit_test(test_output_index_out_of_range_is_invalid),
+        cmocka_unit_test(test_model_binding_calls_the_network),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
