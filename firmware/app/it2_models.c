@@ -1,0 +1,58 @@
+/* Static storage of the networks: the only place the firmware keeps them. */
+#include "app/it2_models.h"
+
+#include <string.h>
+
+#include "common/it2_rng.h"
+#include "it2_err.h"
+#include "net/it2fnn.h"
+#include "params/it2_blob.h"
+#if IT2_WITH_BASELINES
+#include "net/fnn.h"
+#include "net/mlp.h"
+#endif
+
+static struct it2fnn it2fnn_store;
+/* C99 static assertion: a negative array size fails the build. */
+#define IT2_FITS_BLOB(t) typedef char t##_fits_blob[IT2_BLOB_SIZE(sizeof(struct t)) <= IT2_MODELS_MAX_BLOB ? 1 : -1]
+IT2_FITS_BLOB(it2fnn_params);
+
+#if IT2_WITH_BASELINES
+IT2_FITS_BLOB(fnn_params);
+IT2_FITS_BLOB(mlp_params);
+static struct fnn fnn_store;
+static struct mlp mlp_store;
+#endif
+
+int it2_models_create(const char *name, uint32_t seed, struct it2_model *model)
+{
+    struct it2_rng rng;
+    it2_rng_seed(&rng, seed);
+    if (!strcmp(name, "it2fnn-q")) {
+        it2fnn_init(&it2fnn_store, &rng);
+        it2fnn_model(&it2fnn_store, model);
+        model->params = &it2fnn_store.p;
+        model->params_size = sizeof it2fnn_store.p;
+        model->kind = IT2_BLOB_IT2FNN;
+        return IT2_OK;
+    }
+#if IT2_WITH_BASELINES
+    if (!strcmp(name, "fnn-q")) {
+        fnn_init(&fnn_store, &rng);
+        fnn_model(&fnn_store, model);
+        model->params = &fnn_store.p;
+        model->params_size = sizeof fnn_store.p;
+        model->kind = IT2_BLOB_FNN;
+        return IT2_OK;
+    }
+    if (!strcmp(name, "bp-q")) {
+        mlp_init(&mlp_store, &rng);
+        mlp_model(&mlp_store, model);
+        model->params = &mlp_store.p;
+        model->params_size = sizeof mlp_store.p;
+        model->kind = IT2_BLOB_MLP;
+        return IT2_OK;
+    }
+#endif
+    return IT2_E_INVAL;
+}
