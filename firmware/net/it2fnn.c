@@ -9,6 +9,13 @@
 #define IN_GOAL (IT2_N_IN - 1) /* the goal angle; the others are distances */
 #define N_GRADES (IT2_N_IN * IT2_SETS)
 
+/* Kept out of line to bound the stack (see learn). */
+#if defined(__GNUC__)
+#define IT2_NOINLINE __attribute__((noinline))
+#else
+#define IT2_NOINLINE
+#endif
+
 /* The rule base, chosen here once so the hot path has no branch on it. */
 #if IT2_RULE_BASE == IT2_RULES_GRID
 static void fire_rules(const float *mu, float *f)
@@ -310,11 +317,25 @@ static int refuse(struct it2fnn *net)
     return IT2_E_RANGE;
 }
 
+/* The step of error e after the forward pass in b; 1 if taken, 0 if it
+ * would make a parameter non-finite. Out of line so that its buffers and
+ * the frame that runs KM are never on the stack together. */
+static IT2_NOINLINE int learn(struct it2fnn *net, const float x[IT2_N_IN],
+                              const struct bwd *b, float e)
+{
+    struct grade_grads gg;
+
+    grade_grads(net, b, &gg);
+    if (!step_is_finite(net, x, b, &gg, e))
+        return 0;
+    apply_step(net, x, b, &gg, e);
+    return 1;
+}
+
 int it2fnn_update(struct it2fnn *net, const float x[IT2_N_IN], unsigned a,
                   float target, float *td_error)
 {
     struct bwd b;
-    struct grade_grads gg;
     float q, e;
     int err;
 
@@ -328,12 +349,8 @@ int it2fnn_update(struct it2fnn *net, const float x[IT2_N_IN], unsigned a,
         return err;
     e = target - q;
     *td_error = e;
-    if (!it2_isfinite(e))
+    if (!it2_isfinite(e) || !learn(net, x, &b, e))
         return refuse(net);
-    grade_grads(net, &b, &gg);
-    if (!step_is_finite(net, x, &b, &gg, e))
-        return refuse(net);
-    apply_step(net, x, &b, &gg, e);
     return IT2_OK;
 }
 
