@@ -4,7 +4,10 @@ SIM       := $(HOST)/it2sim
 SIM_SRCS  := $(sort $(wildcard sim/*.cpp))
 SIM_OBJS  := $(SIM_SRCS:%.cpp=$(HOST)/obj/%.o)
 # Generated LCM headers are -isystem: generated code is exempt from our warnings.
-SIM_CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Wpedantic -Wshadow -Werror \
+# -fno-strict-aliasing: lcm_coretypes.h decodes floats through int32_t
+# pointers; with strict aliasing GCC -O2 keeps the stale float (seen: every
+# decoded wheel speed read 0).
+SIM_CXXFLAGS := -std=c++17 -O2 -g -fno-strict-aliasing -Wall -Wextra -Wpedantic -Wshadow -Werror \
                 -isystem $(LCM_CPP_DIR) -isystem $(LCM_PREFIX)/include $(LCM_GLIB_CFLAGS)
 SIM_LIBS  := $(LCM_LIBS) -lbox2d
 
@@ -18,7 +21,7 @@ TESTS += $(SIL_RUNNER)
 sim: $(SIM) ## build the simulator build/host/it2sim
 host: $(SIM)
 
-$(HOST)/obj/sim/%.o: sim/%.cpp $(LCM_CPP_HDRS)
+$(HOST)/obj/sim/%.o: sim/%.cpp $(LCM_CPP_HDRS) mk/sim.mk
 	@mkdir -p $(@D)
 	$(CXX) $(SIM_CXXFLAGS) -MMD -MP -c $< -o $@
 

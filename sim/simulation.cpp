@@ -79,8 +79,8 @@ bool Simulation::run_episode(int index, bool eval)
         if (flag != Outcome::none) {
             break;  // the answer to the terminal frame carried the last reward
         }
-        pace();
         last = robot_.drive(cmd.left_mps, cmd.right_mps, kDt, map_.goal, kGoalRadius);
+        pace();
         ++step;
         ++sim_steps_;
         flag = last.collision      ? Outcome::collision
@@ -191,15 +191,17 @@ void Simulation::pace()
     if (!opt_.realtime) {
         return;
     }
+    // Due times on a fixed grid, so small delays do not add up; far behind
+    // (a slow controller) restarts the grid rather than bursting to catch up.
     using Clock = std::chrono::steady_clock;
     const auto dt = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kDt));
     const auto now = Clock::now();
-    if (!paced_ || next_due_ < now - dt) {
-        next_due_ = now;  // first step, or far behind: no burst to catch up
+    if (!paced_ || next_due_ + dt < now) {
+        next_due_ = now;
         paced_ = true;
     }
-    std::this_thread::sleep_until(next_due_);
     next_due_ += dt;
+    std::this_thread::sleep_until(next_due_);
 }
 
 }  // namespace it2sim

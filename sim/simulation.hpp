@@ -36,7 +36,7 @@ private:
     it2nav::robot_pose_t make_pose(const it2nav::sensor_frame_t& frame, const Move& last) const;
     void publish_event(int8_t kind, const EpisodeRecord& e, bool eval);
     void print_progress(const EpisodeRecord& e, bool eval, const EvalRecord* ev) const;
-    void pace();
+    void pace();  // --realtime: after a move, wait out the rest of its dt
 
     const Options& opt_;
     const Map& map_;

@@ -1,0 +1,290 @@
+"""Software-in-the-loop kit: run it2sim against a scripted controller over
+LCM, and plain-Python geometry of map files to check its answers against.
+
+The controller behaves like the real one: it answers every frame once with
+a motor command of the same seq, answers a repeated seq with its cached
+command, and expects no answer to a done frame.
+"""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import time
+
+import lcm
+from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t
+
+IT2SIM = os.environ.get("IT2SIM", "build/host/it2sim")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MAPS = os.path.join(ROOT, "tests", "sil", "maps")
+
+RADIUS = 0.2
+WHEEL_BASE = 0.4
+DT = 0.1
+RANGE = 5.0
+BEAMS = 15
+
+
+def lcm_url(port):
+    """A URL of its own per test: runs on other ports never hear it; ttl=0
+    keeps the traffic on this machine."""
+    return "udpm://239.255.76.67:%d?ttl=0" % port
+
+
+def wheels(v, omega):
+    """(left, right) wheel speeds for forward speed v and turn rate omega."""
+    return v - omega * WHEEL_BASE / 2, v + omega * WHEEL_BASE / 2
+
+
+def beam_angle(i):
+    return math.radians(-90.0 + i * 180.0 / (BEAMS - 1))
+
+
+class Cmd:
+    """A scripted answer. seq=None answers the frame's own seq."""
+
+    def __init__(self, left=0.0, right=0.0, reward=0.0, seq=None):
+        self.left, self.right, self.reward, self.seq = left, right, reward, seq
+
+
+class Run:
+    """What one it2sim run did, as the controller saw it."""
+
+    def __init__(self):
+        self.frames = []       # every sensor_frame_t received, repeats included
+        self.raw_frames = []   # their bytes
+        self.poses = []
+        self.events = []
+        self.returncode = None
+        self.stdout = ""
+        self.stderr = ""
+        self.out = None        # parsed --out, when asked for
+        self.out_bytes = None
+        self.elapsed = 0.0
+
+    def unique_frames(self):
+        seen, out = set(), []
+        for f in self.frames:
+            if f.seq not in seen:
+                seen.add(f.seq)
+                out.append(f)
+        return out
+
+    def pose_for(self, seq):
+        return next(p for p in self.poses if p.seq == seq)
+
+    def episode_frames(self, episode):
+        return [f for f in self.unique_frames() if f.episode == episode and not f.done]
+
+
+def run_sim(map_path, port, policy=None, args=(), out=False, timeout=30.0, extra=None):
+    """Runs it2sim on map_path with a scripted controller.
+
+    policy(frame) -> Cmd, a list of Cmd (all published), or None (no answer
+    this time; asked again when the frame is repeated). Default: stop.
+    extra(lc, frame) is called before the answer, e.g. to publish noise.
+    """
+    policy = policy or (lambda f: Cmd())
+    url = lcm_url(port)
+    lc = lcm.LCM(url)
+    run = Run()
+    answered = {}
+
+    def publish(cmd, frame):
+        m = motor_command_t()
+        m.utime = frame.utime
+        m.seq = frame.seq if cmd.seq is None else cmd.seq
+        m.left_mps, m.right_mps = cmd.left, cmd.right
+        m.action = -1
+        m.q = [0.0] * 5
+        m.reward = cmd.reward
+        m.errors = 0
+        lc.publish("IT2_MOTORS", m.encode())
+
+    def on_frame(_channel, data):
+        f = sensor_frame_t.decode(data)
+        run.frames.append(f)
+        run.raw_frames.append(bytes(data))
+        if f.done:
+            return
+        if f.seq in answered:
+            for c in answered[f.seq]:
+                publish(c, f)
+            return
+        if extra:
+            extra(lc, f)
+        cmds = policy(f)
+        if cmds is None:
+            return
+        cmds = cmds if isinstance(cmds, list) else [cmds]
+        answered[f.seq] = cmds
+        for c in cmds:
+            publish(c, f)
+
+    lc.subscribe("IT2_SENSORS", on_frame)
+    lc.subscribe("IT2_POSE", lambda c, d: run.poses.append(robot_pose_t.decode(d)))
+    lc.subscribe("IT2_EPISODE", lambda c, d: run.events.append(episode_event_t.decode(d)))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out_path = os.path.join(tmp, "out.json")
+        cmd = [IT2SIM, "--map", map_path, "--lcm", url] + list(args)
+        if out:
+            cmd += ["--out", out_path]
+        so = open(os.path.join(tmp, "stdout"), "w+")
+        se = open(os.path.join(tmp, "stderr"), "w+")
+        t0 = time.monotonic()
+        proc = subprocess.Popen(cmd, stdout=so, stderr=se)
+        try:
+            while proc.poll() is None:
+                if time.monotonic() - t0 > timeout:
+                    proc.kill()
+                    raise AssertionError("it2sim did not finish within %g s" % timeout)
+                lc.handle_timeout(20)
+            run.elapsed = time.monotonic() - t0
+            while lc.handle_timeout(30) > 0:
+                pass  # what was still in flight (the done frames)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+            proc.wait()
+        run.returncode = proc.returncode
+        so.seek(0)
+        se.seek(0)
+        run.stdout, run.stderr = so.read(), se.read()
+        so.close()
+        se.close()
+        if out and os.path.exists(out_path):
+            with open(out_path, "rb") as f:
+                run.out_bytes = f.read()
+            run.out = json.loads(run.out_bytes)
+    return run
+
+
+def check_map(path):
+    """it2sim --check: (returncode, stdout, stderr)."""
+    p = subprocess.run([IT2SIM, "--map", path, "--check"], capture_output=True, text=True,
+                       timeout=10)
+    return p.returncode, p.stdout, p.stderr
+
+
+# --- plain geometry of a map, independent of Box2D -----------------------
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def _seg_dist(p, a, b):
+    ax, ay = b[0] - a[0], b[1] - a[1]
+    t = ((p[0] - a[0]) * ax + (p[1] - a[1]) * ay) / (ax * ax + ay * ay)
+    t = max(0.0, min(1.0, t))
+    return math.hypot(p[0] - a[0] - t * ax, p[1] - a[1] - t * ay)
+
+
+def _box_corners(o):
+    c, s = math.cos(o.get("angle", 0.0)), math.sin(o.get("angle", 0.0))
+    hw, hh = o["w"] / 2, o["h"] / 2
+    return [(o["x"] + c * dx - s * dy, o["y"] + s * dx + c * dy)
+            for dx, dy in ((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh))]
+
+
+def _poly_dist(p, pts):
+    n = len(pts)
+    crosses = [(pts[(i + 1) % n][0] - pts[i][0]) * (p[1] - pts[i][1]) -
+               (pts[(i + 1) % n][1] - pts[i][1]) * (p[0] - pts[i][0]) for i in range(n)]
+    if all(c >= 0 for c in crosses) or all(c <= 0 for c in crosses):
+        return 0.0  # inside (convex)
+    return min(_seg_dist(p, pts[i], pts[(i + 1) % n]) for i in range(n))
+
+
+def obstacle_distance(p, o):
+    if o["type"] == "circle":
+        return max(0.0, math.hypot(p[0] - o["x"], p[1] - o["y"]) - o["r"])
+    pts = _box_corners(o) if o["type"] == "box" else [tuple(q) for q in o["points"]]
+    return _poly_dist(p, pts)
+
+
+def clearance(m, p):
+    """Distance from point p to the nearest obstacle or wall."""
+    d = min(p[0], m["width"] - p[0], p[1], m["height"] - p[1])
+    for o in m["obstacles"]:
+        d = min(d, obstacle_distance(p, o))
+    return d
+
+
+def solvable(m, cell=0.1, goal_radius=0.3):
+    """Breadth-first search over grid points whose clearance leaves room for
+    the disc plus half a diagonal cell, so a straight move between two
+    neighbouring free points is collision-free."""
+    need = RADIUS + cell * math.sqrt(2) / 2 + 1e-6
+    nx, ny = int(m["width"] / cell) + 1, int(m["height"] / cell) + 1
+    free = {}
+
+    def is_free(i, j):
+        if (i, j) not in free:
+            free[(i, j)] = clearance(m, (i * cell, j * cell)) >= need
+        return free[(i, j)]
+
+    sx, sy = m["start"]["x"], m["start"]["y"]
+    gx, gy = m["goal"]["x"], m["goal"]["y"]
+    starts = [(i, j) for i in range(nx) for j in range(ny)
+              if math.hypot(i * cell - sx, j * cell - sy) <= cell and is_free(i, j)]
+    todo, seen = list(starts), set(starts)
+    while todo:
+        i, j = todo.pop()
+        if math.hypot(i * cell - gx, j * cell - gy) <= goal_radius:
+            return True
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                q = (i + di, j + dj)
+                if q not in seen and 0 <= q[0] < nx and 0 <= q[1] < ny and is_free(*q):
+                    seen.add(q)
+                    todo.append(q)
+    return False
+
+
+def _ray_segment(o, d, a, b):
+    """t >= 0 where the ray o + t d meets segment ab, or inf."""
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    den = d[0] * ey - d[1] * ex
+    if abs(den) < 1e-15:
+        return math.inf
+    wx, wy = a[0] - o[0], a[1] - o[1]
+    t = (wx * ey - wy * ex) / den
+    u = (wx * d[1] - wy * d[0]) / den
+    return t if t >= 0 and 0 <= u <= 1 else math.inf
+
+
+def _ray_circle(o, d, c, r):
+    fx, fy = o[0] - c[0], o[1] - c[1]
+    b = fx * d[0] + fy * d[1]
+    disc = b * b - (fx * fx + fy * fy - r * r)
+    if disc < 0:
+        return math.inf
+    t = -b - math.sqrt(disc)
+    return t if t >= 0 else math.inf
+
+
+def ray_distance(m, origin, angle):
+    """Distance along a ray from origin (outside every obstacle) to the
+    first obstacle or wall, solved in closed form."""
+    d = (math.cos(angle), math.sin(angle))
+    w, h = m["width"], m["height"]
+    best = min(_ray_segment(origin, d, a, b) for a, b in
+               (((0, 0), (w, 0)), ((w, 0), (w, h)), ((w, h), (0, h)), ((0, h), (0, 0))))
+    for o in m["obstacles"]:
+        if o["type"] == "circle":
+            best = min(best, _ray_circle(origin, d, (o["x"], o["y"]), o["r"]))
+            continue
+        pts = _box_corners(o) if o["type"] == "box" else [tuple(q) for q in o["points"]]
+        for i in range(len(pts)):
+            best = min(best, _ray_segment(origin, d, pts[i], pts[(i + 1) % len(pts)]))
+    return best
+
+
+def expected_ranges(m, pose):
+    """The noiseless sensor model: surface distance per beam, clipped."""
+    x, y, th = pose
+    return [min(RANGE, max(0.0, ray_distance(m, (x, y), th + beam_angle(i)) - RADIUS))
+            for i in range(BEAMS)]
