@@ -29,8 +29,10 @@ LCM_STAMP   := $(VENV)/.lcm-$(LCM_VERSION).stamp
 LCM_GLIB_CFLAGS := $(shell pkg-config --cflags glib-2.0 2>/dev/null)
 LCM_GLIB_LIBS   := $(shell pkg-config --libs glib-2.0 2>/dev/null)
 # The wheel has no .pc file; the rpath is absolute so binaries run from any
-# working directory without LD_LIBRARY_PATH.
-LCM_CFLAGS  := -I$(LCM_PREFIX)/include $(LCM_GLIB_CFLAGS)
+# working directory without LD_LIBRARY_PATH. -fno-strict-aliasing because
+# lcm_coretypes.h (included by all generated code) decodes floats through
+# int32_t pointers: under GCC -O2 strict aliasing the decoded floats read 0.
+LCM_CFLAGS  := -fno-strict-aliasing -I$(LCM_PREFIX)/include $(LCM_GLIB_CFLAGS)
 LCM_LIBS    := -L$(LCM_PREFIX)/lib -Wl,-rpath,$(abspath $(LCM_PREFIX)/lib) -llcm $(LCM_GLIB_LIBS)
 
 LCM_TYPES   := $(sort $(wildcard hal/lcmtypes/*.lcm))

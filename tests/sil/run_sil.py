@@ -17,8 +17,12 @@ from silkit import (BEAMS, DT, MAPS, RADIUS, RANGE, ROOT, Cmd, beam_angle, check
                     clearance, expected_ranges, load, run_sim, solvable, wheels)
 
 CASES = []
-PORT_BASE = 7610
-_ports = iter(range(PORT_BASE, PORT_BASE + 90))
+# A fresh block of ports per run: two runs of this suite at once (two
+# engineers' `make test`) must not hear each other, and LCM's multicast
+# sockets are told apart by port alone. IT2_SIL_PORT fixes the base.
+PORT_BASE = int(os.environ.get("IT2_SIL_PORT") or
+                20000 + int.from_bytes(os.urandom(2), "little") % 400 * 100)
+_ports = iter(range(PORT_BASE, PORT_BASE + 100))
 _port_lock = threading.Lock()
 
 
@@ -544,7 +548,8 @@ def main(argv):
     if argv[:1] == ["-j"]:
         jobs, argv = int(argv[1]), argv[2:]
     cases = [c for c in CASES if not argv or any(a in c[0] for a in argv)]
-    print("[==========] Running %d test(s)." % len(cases), flush=True)
+    print("[==========] Running %d test(s) (LCM ports from %d)." % (len(cases), PORT_BASE),
+          flush=True)
     failed = []
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         for name, err, secs in pool.map(run_case, cases):
