@@ -1,0 +1,37 @@
+/* mps2-an386 (Cortex-M4F, as QEMU models it): clock, peripheral
+ * addresses and the core registers the board files use. */
+#ifndef MPS2_H
+#define MPS2_H
+
+#include <stdint.h>
+
+#define MPS2_SYSCLK_HZ 25000000u  /* QEMU's mps2 SYSCLK: the core and SysTick */
+
+#define MPS2_REG(addr) (*(volatile uint32_t *)(addr))
+
+/* CMSDK APB UART0 */
+#define UART0_BASE 0x40004000u
+#define UART_DATA MPS2_REG(UART0_BASE + 0x00u)
+#define UART_STATE MPS2_REG(UART0_BASE + 0x04u)
+#define UART_CTRL MPS2_REG(UART0_BASE + 0x08u)
+#define UART_BAUDDIV MPS2_REG(UART0_BASE + 0x10u)
+#define UART_STATE_TX_FULL 0x1u
+#define UART_STATE_RX_FULL 0x2u
+#define UART_STATE_RX_OVERRUN 0x8u
+#define UART_CTRL_TX_EN 0x1u
+#define UART_CTRL_RX_EN 0x2u
+
+/* SysTick and the System Control Block */
+#define SYST_CSR MPS2_REG(0xE000E010u)
+#define SYST_RVR MPS2_REG(0xE000E014u)
+#define SYST_CVR MPS2_REG(0xE000E018u)
+#define SYST_CSR_ENABLE 0x1u
+#define SYST_CSR_TICKINT 0x2u
+#define SYST_CSR_CLKSOURCE 0x4u   /* 1: the core clock */
+#define SCB_ICSR MPS2_REG(0xE000ED04u)
+#define SCB_ICSR_PENDSTSET (1u << 26)
+
+void mps2_uart_init(void);
+void mps2_tick_init(void);
+
+#endif /* MPS2_H */

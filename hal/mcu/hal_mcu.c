@@ -1,0 +1,248 @@
+/* The MCU binding of hal.h: frames over the board's UART (mcu_proto.h)
+ * in lockstep with tools/pil-bridge, parameters in the board's flash
+ * slots (mcu_params.h), time from the board clock.
+ *
+ * As on the host, a frame repeated by the peer (same seq) is answered
+ * from the command already sent and never reaches the firmware twice. */
+#include "hal.h"
+#include "hal_mcu.h"
+
+#include <string.h>
+
+#include "board.h"
+#include "it2_err.h"
+#include "mcu_params.h"
+#include "mcu_proto.h"
+#include "mcu_stack.h"
+
+#define HELLO_PERIOD_MS 1000u
+
+static struct mcu_rx rx;
+static struct mcu_bye stats;
+static int32_t last_seq;                      /* seq of the last frame delivered */
+static uint8_t cached_cmd[MCU_COMMAND_BYTES]; /* encoded answer to last_seq */
+static uint8_t cached_valid;
+static uint64_t frame_ticks;                  /* when the last frame was delivered */
+
+static uint64_t ms_to_ticks(uint32_t ms)
+{
+    return (uint64_t)ms * (board_clock_hz() / 1000u);
+}
+
+int hal_init(void)
+{
+    board_init();
+    mcu_rx_init(&rx);
+    memset(&stats, 0, sizeof stats);
+    last_seq = -1;
+    cached_valid = 0;
+    return IT2_OK;
+}
+
+void hal_deinit(void)
+{
+    hal_motors_stop();
+}
+
+uint64_t hal_time_us(void)
+{
+    uint64_t t = board_clock_ticks();
+    uint32_t hz = board_clock_hz();
+    return t / hz * 1000000u + t % hz * 1000000u / hz;
+}
+
+/* Next whole message into rx: 1, IT2_E_CORRUPT for a dropped one, or
+ * IT2_E_TIMEOUT once the clock passes deadline (ticks). */
+static int rx_wait(uint64_t deadline)
+{
+    for (;;) {
+        int c = board_uart_getc();
+        if (c >= 0) {
+            int r = mcu_rx_push(&rx, (uint8_t)c);
+            if (r < 0) {
+                stats.corrupt++;
+            }
+            if (r != 0) {
+                return r;
+            }
+        } else if (board_clock_ticks() >= deadline) {
+            return IT2_E_TIMEOUT;
+        }
+    }
+}
+
+/* 1 when frame (decoded from rx) is new and goes to the firmware. */
+static int frame_is_new(const struct hal_frame *frame)
+{
+    if (frame->seq == last_seq) {
+        stats.repeats++;
+        if (cached_valid) {
+            mcu_tx_frame(board_uart_putc, MCU_MSG_COMMAND, cached_cmd,
+                         sizeof cached_cmd);
+        }
+        return 0;
+    }
+    if (frame->seq < last_seq && !frame->done) {
+        stats.stale++;
+        return 0;
+    }
+    return 1;
+}
+
+int hal_frame_read(struct hal_frame *frame, uint32_t timeout_ms)
+{
+    uint64_t deadline = board_clock_ticks() + ms_to_ticks(timeout_ms);
+    for (;;) {
+        int r = rx_wait(deadline);
+        if (r == IT2_E_TIMEOUT) {
+            hal_motors_stop();
+        }
+        if (r < 0) {
+            return r;
+        }
+        if (rx.type != MCU_MSG_FRAME) {
+            stats.ignored++;
+            continue;
+        }
+        if (mcu_frame_decode(rx.buf, rx.len, frame) < 0) {
+            stats.corrupt++;
+            return IT2_E_CORRUPT;
+        }
+        if (frame_is_new(frame)) {
+            last_seq = frame->seq;
+            cached_valid = 0;
+            stats.frames++;
+            frame_ticks = board_clock_ticks();
+            return IT2_OK;
+        }
+    }
+}
+
+static void send_command(const struct hal_command *cmd, uint8_t out[MCU_COMMAND_BYTES])
+{
+    mcu_command_encode(cmd, out);
+    mcu_tx_frame(board_uart_putc, MCU_MSG_COMMAND, out, MCU_COMMAND_BYTES);
+}
+
+int hal_command_write(const struct hal_command *cmd)
+{
+    uint32_t ticks = (uint32_t)(board_clock_ticks() - frame_ticks);
+    if (cmd->seq == last_seq && ticks > stats.step_ticks_max) {
+        stats.step_ticks_max = ticks;
+    }
+    send_command(cmd, cached_cmd);
+    cached_valid = cmd->seq == last_seq;
+    return IT2_OK;
+}
+
+/* A command that answers no frame (seq -1): the bridge forwards it so
+ * viewers and logs see the robot told to stand still. */
+void hal_motors_stop(void)
+{
+    struct hal_command stop;
+    uint8_t buf[MCU_COMMAND_BYTES];
+
+    memset(&stop, 0, sizeof stop);
+    stop.seq = -1;
+    stop.action = -1;
+    send_command(&stop, buf);
+}
+
+int hal_params_store(const void *blob, size_t n)
+{
+    return mcu_params_store(blob, n);
+}
+
+int hal_params_load(void *buf, size_t cap, size_t *n)
+{
+    return mcu_params_load(buf, cap, n);
+}
+
+void hal_log(const char *msg, int32_t value)
+{
+    uint8_t p[MCU_PROTO_MAX_PAYLOAD];
+    size_t n = 4;
+
+    mcu_put32(p, (uint32_t)value);
+    while (msg[n - 4] != '\0' && n < sizeof p) {
+        p[n] = (uint8_t)msg[n - 4];
+        n++;
+    }
+    mcu_tx_frame(board_uart_putc, MCU_MSG_LOG, p, n);
+}
+
+static void send_hello(void)
+{
+    uint8_t p[MCU_HELLO_BYTES];
+    mcu_put32(p, MCU_PROTO_VERSION);
+    mcu_put32(p + 4, MCU_PROTO_RX_MAX);
+    mcu_tx_frame(board_uart_putc, MCU_MSG_HELLO, p, sizeof p);
+}
+
+/* The CONFIG in rx, checked: IT2_OK or IT2_E_INVAL. */
+static int take_config(struct mcu_config *cfg)
+{
+    struct mcu_config c;
+    if (mcu_config_decode(rx.buf, rx.len, &c) < 0) {
+        stats.corrupt++;
+        return IT2_E_CORRUPT;
+    }
+    if (c.algo != MCU_ALGO_IT2FNN || c.frame_timeout_ms == 0u) {
+        return IT2_E_INVAL;
+    }
+    *cfg = c;
+    return IT2_OK;
+}
+
+int hal_mcu_config_read(struct mcu_config *cfg, uint32_t timeout_ms)
+{
+    uint64_t end = timeout_ms ? board_clock_ticks() + ms_to_ticks(timeout_ms)
+                              : UINT64_MAX;
+    for (;;) {
+        uint64_t next = board_clock_ticks() + ms_to_ticks(HELLO_PERIOD_MS);
+        int r;
+
+        send_hello();
+        while ((r = rx_wait(next < end ? next : end)) != IT2_E_TIMEOUT) {
+            if (r == 1 && rx.type == MCU_MSG_CONFIG) {
+                r = take_config(cfg);
+                if (r != IT2_E_CORRUPT) {
+                    return r;
+                }
+            } else if (r == 1) {
+                stats.ignored++;
+            }
+        }
+        if (board_clock_ticks() >= end) {
+            return IT2_E_TIMEOUT;
+        }
+    }
+}
+
+void hal_mcu_stats(struct mcu_bye *bye)
+{
+    bye->frames = stats.frames;
+    bye->repeats = stats.repeats;
+    bye->stale = stats.stale;
+    bye->corrupt = stats.corrupt;
+    bye->ignored = stats.ignored;
+    bye->stack_bytes = (uint32_t)mcu_stack_used();
+    bye->step_ticks_max = stats.step_ticks_max;
+    bye->clock_hz = board_clock_hz();
+}
+
+void hal_mcu_bye(int32_t result, const struct mcu_bye *bye)
+{
+    const uint32_t w[MCU_BYE_WORDS] = {
+        bye->frames, bye->repeats, bye->stale, bye->corrupt, bye->ignored,
+        bye->stack_bytes, bye->updates, bye->refused, bye->step_ticks_max,
+        bye->clock_hz, (uint32_t)bye->params,
+    };
+    uint8_t p[4 + 4 * MCU_BYE_WORDS];
+
+    mcu_put32(p, (uint32_t)result);
+    for (size_t i = 0; i < MCU_BYE_WORDS; i++) {
+        mcu_put32(p + 4 + 4 * i, w[i]);
+    }
+    mcu_tx_frame(board_uart_putc, MCU_MSG_BYE, p, sizeof p);
+}

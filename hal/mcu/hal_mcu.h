@@ -1,0 +1,25 @@
+/* What the MCU binding offers beyond hal.h, for the firmware's main
+ * (hal/mcu/main.c) and the test images: the run configuration sent by the
+ * bridge, the end-of-run report, and the binding's counters. */
+#ifndef HAL_MCU_H
+#define HAL_MCU_H
+
+#include <stdint.h>
+
+#include "mcu_proto.h"
+
+/* Announce the firmware (HELLO, repeated every second) and wait for the
+ * bridge's CONFIG. Returns IT2_OK, IT2_E_INVAL for a CONFIG this image
+ * cannot run (another algo, a zero timeout; HELLO goes on), or
+ * IT2_E_TIMEOUT after timeout_ms (0: wait for ever). */
+int hal_mcu_config_read(struct mcu_config *cfg, uint32_t timeout_ms);
+
+/* The binding's counters so far into the matching fields of *bye (frames,
+ * repeats, stale, corrupt, ignored, stack_bytes, step_ticks_max,
+ * clock_hz); the other fields are left alone. */
+void hal_mcu_stats(struct mcu_bye *bye);
+
+/* Send the end-of-run report: result (0 or an IT2_E_* code) and *bye. */
+void hal_mcu_bye(int32_t result, const struct mcu_bye *bye);
+
+#endif /* HAL_MCU_H */

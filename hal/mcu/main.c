@@ -1,0 +1,80 @@
+/* The firmware image: wait for the bridge's CONFIG, build IT2FNN-Q from
+ * its seed as `it2nav run` does on the host, run the control loop until
+ * the peer says done, report, exit. */
+#include <string.h>
+
+#include "app/it2_app.h"
+#include "app/it2_models.h"
+#include "hal.h"
+#include "hal_mcu.h"
+#include "it2_err.h"
+#include "net/it2fnn.h"
+#include "params/it2_blob.h"
+
+int main(void);
+
+/* The only state the loop keeps between frames, besides the network in
+ * it2_models.c's static storage. */
+static struct it2_app app;
+
+/* Bind the network, agent and loop; the temporaries stay in this frame,
+ * which is gone before the first control step. */
+static __attribute__((noinline)) int setup(const struct mcu_config *cfg)
+{
+    struct it2_model model;
+    struct it2_agent agent;
+    struct it2_agent_cfg acfg;
+    struct it2_app_cfg appcfg;
+
+    int err = it2_models_create("it2fnn-q", cfg->seed, &model);
+    if (err < 0) {
+        return err;
+    }
+    it2_agent_cfg_default(&acfg);
+    acfg.sarsa = (cfg->flags & MCU_CFG_SARSA) != 0;
+    it2_agent_init(&agent, &model, &acfg, cfg->seed);
+    it2_app_cfg_default(&appcfg);
+    appcfg.learn = (cfg->flags & MCU_CFG_LEARN) != 0;
+    appcfg.explore = (cfg->flags & MCU_CFG_EXPLORE) != 0;
+    appcfg.frame_timeout_ms = cfg->frame_timeout_ms;
+    it2_app_init(&app, &agent, &appcfg);
+    return IT2_OK;
+}
+
+/* The blob buffer lives in this frame only while parameters move, not
+ * in static RAM: it is as large as the network's parameters. */
+static __attribute__((noinline)) int params_io(int save)
+{
+    uint8_t buf[IT2_BLOB_SIZE(sizeof(struct it2fnn_params))];
+    return save ? it2_app_save(&app, buf, sizeof buf)
+                : it2_app_load(&app, buf, sizeof buf);
+}
+
+int main(void)
+{
+    struct mcu_config cfg;
+    struct mcu_bye bye;
+    int err;
+
+    hal_init();
+    while ((err = hal_mcu_config_read(&cfg, 0u)) < 0) {
+        hal_log("config refused (only it2fnn-q, timeout > 0)", err);
+    }
+    memset(&bye, 0, sizeof bye);
+    err = setup(&cfg);
+    if (err == IT2_OK && (cfg.flags & MCU_CFG_LOAD)) {
+        bye.params = params_io(0);
+    }
+    if (err == IT2_OK) {
+        err = it2_app_run(&app);
+    }
+    if (err == IT2_OK && (cfg.flags & MCU_CFG_SAVE)) {
+        bye.params = params_io(1);
+    }
+    bye.updates = app.agent.updates;
+    bye.refused = app.agent.refused;
+    hal_mcu_stats(&bye);
+    hal_mcu_bye(err, &bye);
+    hal_deinit();
+    return err < 0 ? 1 : 0;
+}

@@ -1,0 +1,135 @@
+/* The UART protocol between the firmware and tools/pil-bridge: small
+ * binary frames with a CRC, so a byte lost or flipped on the line costs
+ * one dropped frame (counted), never a wrong command.
+ *
+ * Frame on the wire:
+ *   0xA5 0x5A      sync
+ *   type           enum mcu_msg
+ *   len            payload bytes, 0..MCU_PROTO_MAX_PAYLOAD
+ *   payload        len bytes, little-endian fields (below)
+ *   crc            uint32 LE, CRC-32 (it2_crc32) of type, len and payload
+ *
+ * Payloads (all little-endian, floats as IEEE-754 binary32 bits):
+ *   HELLO   (MCU)    u32 version, u32 rx_max (largest payload it accepts)
+ *   CONFIG  (bridge) u32 seed, u32 frame_timeout_ms, u8 flags, u8 algo
+ *   FRAME   (bridge) i64 utime, i32 seq, i32 episode, i32 step,
+ *                    f32 ranges_m[15], f32 range_max_m, f32 goal_dist_m,
+ *                    f32 goal_angle_rad, u8 eval, collision, goal_reached,
+ *                    timeout, done                          (97 bytes)
+ *   COMMAND (MCU)    i64 utime, i32 seq, f32 left_mps, f32 right_mps,
+ *                    i32 action, f32 q[5], f32 reward, i32 errors (52 bytes)
+ *   LOG     (MCU)    i32 value, then the message's bytes (no terminator)
+ *   BYE     (MCU)    i32 result, then MCU_BYE_WORDS u32 counters
+ *                    (struct mcu_bye, in order)
+ *
+ * tools/pil-bridge implements the same layout; MCU_PROTO_VERSION changes
+ * with any change here.
+ */
+#ifndef MCU_PROTO_H
+#define MCU_PROTO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hal.h"
+
+#define MCU_PROTO_VERSION 1u
+#define MCU_SYNC0 0xA5u
+#define MCU_SYNC1 0x5Au
+
+/* Largest payload either side sends. LOG messages are cut to fit. */
+#define MCU_PROTO_MAX_PAYLOAD 120u
+
+/* Largest payload the firmware accepts (its receive buffer): a FRAME. */
+#define MCU_PROTO_RX_MAX 100u
+
+#define MCU_FRAME_BYTES 97u
+#define MCU_COMMAND_BYTES 52u
+#define MCU_CONFIG_BYTES 10u
+#define MCU_HELLO_BYTES 8u
+
+enum mcu_msg {
+    MCU_MSG_HELLO = 0x01,
+    MCU_MSG_CONFIG = 0x02,
+    MCU_MSG_FRAME = 0x03,
+    MCU_MSG_COMMAND = 0x04,
+    MCU_MSG_LOG = 0x05,
+    MCU_MSG_BYE = 0x06,
+};
+
+/* CONFIG flags. */
+#define MCU_CFG_LEARN 0x01u    /* learn during training episodes */
+#define MCU_CFG_EXPLORE 0x02u  /* epsilon-greedy during training episodes */
+#define MCU_CFG_SARSA 0x04u    /* bootstrap from the next action taken */
+#define MCU_CFG_LOAD 0x08u     /* start from the parameters stored in flash */
+#define MCU_CFG_SAVE 0x10u     /* store the parameters in flash at the end */
+
+/* CONFIG algo: the only network the MCU image carries. */
+#define MCU_ALGO_IT2FNN 0u
+
+struct mcu_config {
+    uint32_t seed;              /* network and exploration seed */
+    uint32_t frame_timeout_ms;  /* a bridge silent this long is lost; > 0 */
+    uint8_t flags;              /* MCU_CFG_* */
+    uint8_t algo;               /* MCU_ALGO_* */
+};
+
+/* What the firmware reports when the run ends, in this order. */
+struct mcu_bye {
+    uint32_t frames;       /* new frames delivered to the control loop */
+    uint32_t repeats;      /* repeated frames answered from the cache */
+    uint32_t stale;        /* frames older than the last one, ignored */
+    uint32_t corrupt;      /* frames dropped: bad CRC, length or sync */
+    uint32_t ignored;      /* well-formed frames of no use in this state */
+    uint32_t stack_bytes;  /* stack high-water mark (painted stack) */
+    uint32_t updates;      /* learning steps the agent took */
+    uint32_t refused;      /* learning steps the model refused */
+    uint32_t step_ticks_max; /* longest control step, board clock ticks */
+    uint32_t clock_hz;     /* board clock rate of those ticks */
+    int32_t params;        /* result of loading/storing parameters, 0 = none */
+};
+#define MCU_BYE_WORDS 11u
+
+/* Receiver state: feed it bytes, it hands back whole checked frames. */
+struct mcu_rx {
+    uint8_t state;      /* where in the frame the next byte goes */
+    uint8_t type;       /* type of the frame being received */
+    uint8_t len;        /* its payload length */
+    uint8_t pos;        /* payload + crc bytes received so far */
+    uint8_t buf[MCU_PROTO_RX_MAX + 4]; /* payload, then the crc */
+};
+
+/* Forget any partial frame. */
+void mcu_rx_init(struct mcu_rx *rx);
+
+/* Take one received byte. Returns 1 when it completes a good frame (then
+ * rx->type, rx->len and rx->buf hold it until the next call), 0 while a
+ * frame is incomplete or bytes are skipped looking for sync, and
+ * IT2_E_CORRUPT when a frame was dropped (bad CRC, or a length over
+ * MCU_PROTO_RX_MAX); the receiver then looks for the next sync. */
+int mcu_rx_push(struct mcu_rx *rx, uint8_t byte);
+
+/* Where the encoder sends bytes (the UART, or a buffer in tests). */
+typedef void (*mcu_putc_fn)(uint8_t byte);
+
+/* Send one frame of n <= MCU_PROTO_MAX_PAYLOAD payload bytes (n is cut
+ * to that). */
+void mcu_tx_frame(mcu_putc_fn putc, uint8_t type, const uint8_t *payload,
+                  size_t n);
+
+/* Payload codecs. Decoders return IT2_OK, or IT2_E_CORRUPT for a payload
+ * of the wrong length (out untouched); encoders return the bytes written. */
+int mcu_frame_decode(const uint8_t *p, size_t n, struct hal_frame *f);
+size_t mcu_frame_encode(const struct hal_frame *f, uint8_t out[MCU_FRAME_BYTES]);
+int mcu_command_decode(const uint8_t *p, size_t n, struct hal_command *c);
+size_t mcu_command_encode(const struct hal_command *c,
+                          uint8_t out[MCU_COMMAND_BYTES]);
+int mcu_config_decode(const uint8_t *p, size_t n, struct mcu_config *c);
+size_t mcu_config_encode(const struct mcu_config *c,
+                         uint8_t out[MCU_CONFIG_BYTES]);
+
+/* Little-endian field access, shared by the codecs and the HAL. */
+void mcu_put32(uint8_t *p, uint32_t v);
+uint32_t mcu_get32(const uint8_t *p);
+
+#endif /* MCU_PROTO_H */

@@ -1,0 +1,139 @@
+#include "mcu_fake_board.h"
+
+#include <string.h>
+
+#include "board.h"
+#include "it2_err.h"
+#include "mcu_stack.h"
+
+static uint32_t fake_flash[BOARD_FLASH_SLOTS][MCU_FAKE_SLOT_WORDS];
+static uint8_t fake_rx_buf[MCU_FAKE_IO_MAX], fake_tx_buf[MCU_FAKE_IO_MAX];
+static size_t fake_rx_n, fake_rx_next, fake_tx_n;
+static uint64_t fake_ticks;
+static size_t fake_words_left;
+
+void mcu_fake_reset(void)
+{
+    memset(fake_flash, 0, sizeof fake_flash);
+    fake_rx_n = fake_rx_next = fake_tx_n = 0;
+    fake_ticks = 0;
+    fake_words_left = (size_t)-1;
+}
+
+void mcu_fake_rx(const uint8_t *bytes, size_t n)
+{
+    memcpy(fake_rx_buf + fake_rx_n, bytes, n);
+    fake_rx_n += n;
+}
+
+const uint8_t *mcu_fake_tx(size_t *n)
+{
+    *n = fake_tx_n;
+    return fake_tx_buf;
+}
+
+void mcu_fake_tx_clear(void)
+{
+    fake_tx_n = 0;
+}
+
+void mcu_fake_power_cut_after(size_t n)
+{
+    fake_words_left = n;
+}
+
+uint32_t *mcu_fake_slot(unsigned s)
+{
+    return fake_flash[s];
+}
+
+void board_init(void)
+{
+}
+
+int board_uart_getc(void)
+{
+    return fake_rx_next < fake_rx_n ? fake_rx_buf[fake_rx_next++] : -1;
+}
+
+void board_uart_putc(uint8_t byte)
+{
+    if (fake_tx_n < sizeof fake_tx_buf) {
+        fake_tx_buf[fake_tx_n++] = byte;
+    }
+}
+
+uint64_t board_clock_ticks(void)
+{
+    fake_ticks += 1000u;
+    return fake_ticks;
+}
+
+uint32_t board_clock_hz(void)
+{
+    return 1000000u;
+}
+
+size_t board_flash_slot_size(void)
+{
+    return sizeof fake_flash[0];
+}
+
+const uint32_t *board_flash_slot(unsigned s)
+{
+    return fake_flash[s];
+}
+
+/* 1 while the power lasts, counting one word. */
+static int fake_power(void)
+{
+    if (fake_words_left == 0) {
+        return 0;
+    }
+    if (fake_words_left != (size_t)-1) {
+        fake_words_left--;
+    }
+    return 1;
+}
+
+int board_flash_erase(unsigned s)
+{
+    for (size_t i = 0; i < MCU_FAKE_SLOT_WORDS; i++) {
+        if (!fake_power()) {
+            return IT2_E_IO;
+        }
+        fake_flash[s][i] = BOARD_FLASH_ERASED;
+    }
+    return IT2_OK;
+}
+
+int board_flash_program(unsigned s, size_t w, const uint32_t *words, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!fake_power()) {
+            return IT2_E_IO;
+        }
+        fake_flash[s][w + i] &= words[i];
+        if (fake_flash[s][w + i] != words[i]) {
+            return IT2_E_IO;
+        }
+    }
+    return IT2_OK;
+}
+
+void board_exit(int code)
+{
+    (void)code;
+    for (;;) {
+    }
+}
+
+size_t mcu_stack_used(void)
+{
+    return 0;
+}
+
+size_t mcu_stack_size(void)
+{
+    return 0;
+}

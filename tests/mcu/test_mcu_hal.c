@@ -1,0 +1,581 @@
+/* hal/mcu on the host over a fake board: the UART protocol, the two-slot
+ * parameter storage and the lockstep rules of the binding. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "common/it2_crc32.h"
+#include "hal.h"
+#include "hal_mcu.h"
+#include "it2_err.h"
+#include "mcu_fake_board.h"
+#include "mcu_params.h"
+#include "mcu_proto.h"
+
+/* ---- helpers ---- */
+
+static uint8_t wire[1024];
+static size_t wire_n;
+
+static void wire_putc(uint8_t b)
+{
+    wire[wire_n++] = b;
+}
+
+static void sample_frame(struct hal_frame *f, int32_t seq)
+{
+    memset(f, 0, sizeof *f);
+    f->utime = 100000 * (int64_t)seq + 0x123456789ll;
+    f->seq = seq;
+    f->episode = 2;
+    f->step = seq;
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        f->ranges_m[i] = 0.1f * (float)i + 0.3f;
+    }
+    f->range_max_m = 5.0f;
+    f->goal_dist_m = 7.25f;
+    f->goal_angle_rad = -1.5f;
+    f->eval = 1;
+    f->timeout = 1;
+}
+
+/* Queue frame f on the fake UART, as the bridge would send it. */
+static void rx_frame(const struct hal_frame *f)
+{
+    uint8_t p[MCU_FRAME_BYTES];
+    mcu_frame_encode(f, p);
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_FRAME, p, sizeof p);
+    mcu_fake_rx(wire, wire_n);
+}
+
+/* The i-th frame the firmware sent (type into *type), or -1. */
+static int tx_message(size_t i, uint8_t *type, uint8_t *payload, size_t *len)
+{
+    size_t n, seen = 0;
+    const uint8_t *tx = mcu_fake_tx(&n);
+    struct mcu_rx rx;
+    mcu_rx_init(&rx);
+    for (size_t k = 0; k < n; k++) {
+        if (mcu_rx_push(&rx, tx[k]) == 1 && seen++ == i) {
+            *type = rx.type;
+            *len = rx.len;
+            memcpy(payload, rx.buf, rx.len);
+            return 0;
+        }
+    }
+    return -1;
+}
+
+static size_t tx_count(void)
+{
+    uint8_t t, p[256];
+    size_t len, i = 0;
+    while (tx_message(i, &t, p, &len) == 0) {
+        i++;
+    }
+    return i;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    mcu_fake_reset();
+    hal_init();
+    return 0;
+}
+
+/* ---- protocol ---- */
+
+static void test_frame_survives_encoding_and_receipt_bit_for_bit(void **state)
+{
+    struct hal_frame f, g;
+    struct mcu_rx rx;
+    uint8_t p[MCU_FRAME_BYTES];
+    uint32_t nan_bits = 0x7fc01234u;
+    int r = 0;
+    (void)state;
+
+    sample_frame(&f, 7);
+    memcpy(&f.ranges_m[3], &nan_bits, sizeof nan_bits);
+    f.done = 1;
+    mcu_frame_encode(&f, p);
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_FRAME, p, sizeof p);
+    assert_int_equal(wire_n, 2 + 2 + MCU_FRAME_BYTES + 4);
+    mcu_rx_init(&rx);
+    for (size_t i = 0; i < wire_n; i++) {
+        r = mcu_rx_push(&rx, wire[i]);
+        assert_int_equal(r, i + 1 == wire_n ? 1 : 0);
+    }
+    assert_int_equal(rx.type, MCU_MSG_FRAME);
+    memset(&g, 0x55, sizeof g);
+    assert_int_equal(mcu_frame_decode(rx.buf, rx.len, &g), IT2_OK);
+    assert_int_equal(g.utime, f.utime);
+    assert_int_equal(g.seq, 7);
+    assert_int_equal(g.episode, 2);
+    assert_memory_equal(g.ranges_m, f.ranges_m, sizeof f.ranges_m);
+    assert_memory_equal(&g.range_max_m, &f.range_max_m, 3 * sizeof(float));
+    assert_int_equal(g.eval, 1);
+    assert_int_equal(g.timeout, 1);
+    assert_int_equal(g.done, 1);
+    assert_int_equal(g.collision, 0);
+}
+
+static void test_command_and_config_round_trip(void **state)
+{
+    struct hal_command c = { -5, 42, 0.5f, -0.25f, 3, { 1, 2, 3, 4, 5 }, -0.3f, 9 }, d;
+    struct mcu_config k = { 0xdeadbeefu, 5000u, MCU_CFG_LEARN | MCU_CFG_SARSA, 0 }, m;
+    uint8_t p[MCU_COMMAND_BYTES];
+    (void)state;
+
+    assert_int_equal(mcu_command_encode(&c, p), MCU_COMMAND_BYTES);
+    assert_int_equal(mcu_command_decode(p, sizeof p, &d), IT2_OK);
+    assert_int_equal(d.utime, -5);
+    assert_int_equal(d.seq, 42);
+    assert_int_equal(d.action, 3);
+    assert_int_equal(d.errors, 9);
+    assert_memory_equal(&d.left_mps, &c.left_mps, 2 * sizeof(float));
+    assert_memory_equal(d.q, c.q, sizeof c.q);
+    assert_int_equal(mcu_config_encode(&k, p), MCU_CONFIG_BYTES);
+    assert_int_equal(mcu_config_decode(p, MCU_CONFIG_BYTES, &m), IT2_OK);
+    assert_int_equal(m.seed, 0xdeadbeefu);
+    assert_int_equal(m.frame_timeout_ms, 5000u);
+    assert_int_equal(m.flags, MCU_CFG_LEARN | MCU_CFG_SARSA);
+}
+
+static void test_payload_of_the_wrong_length_does_not_decode(void **state)
+{
+    uint8_t p[MCU_FRAME_BYTES + 1] = { 0 };
+    struct hal_frame f;
+    struct hal_command c;
+    struct mcu_config k;
+    (void)state;
+
+    assert_int_equal(mcu_frame_decode(p, MCU_FRAME_BYTES - 1, &f), IT2_E_CORRUPT);
+    assert_int_equal(mcu_frame_decode(p, MCU_FRAME_BYTES + 1, &f), IT2_E_CORRUPT);
+    assert_int_equal(mcu_command_decode(p, MCU_COMMAND_BYTES - 1, &c), IT2_E_CORRUPT);
+    assert_int_equal(mcu_config_decode(p, MCU_CONFIG_BYTES + 1, &k), IT2_E_CORRUPT);
+}
+
+/* A frame with any one bit flipped never comes out whole; the receiver
+ * finds the next good frame within one longest payload's worth of bytes
+ * (a damaged length byte may swallow what follows it). */
+static void test_any_flipped_bit_drops_the_frame_and_a_later_one_gets_through(void **state)
+{
+    uint8_t p[MCU_CONFIG_BYTES] = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 };
+    uint8_t good[64];
+    size_t n_good;
+    (void)state;
+
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_CONFIG, p, sizeof p);
+    memcpy(good, wire, wire_n);
+    n_good = wire_n;
+    for (size_t bit = 0; bit < 8 * n_good; bit++) {
+        struct mcu_rx rx;
+        int whole = 0;
+        uint8_t bad[64];
+        memcpy(bad, good, n_good);
+        bad[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+        mcu_rx_init(&rx);
+        for (size_t i = 0; i < n_good; i++) {
+            whole += mcu_rx_push(&rx, bad[i]) == 1;
+        }
+        assert_int_equal(whole, 0);
+        for (size_t k = 0; k * n_good < MCU_PROTO_RX_MAX + 4 + 2 * n_good && !whole; k++) {
+            for (size_t i = 0; i < n_good; i++) {
+                whole += mcu_rx_push(&rx, good[i]) == 1;
+            }
+        }
+        assert_int_equal(whole, 1);
+        assert_int_equal(rx.type, MCU_MSG_CONFIG);
+        assert_memory_equal(rx.buf, p, sizeof p);
+    }
+}
+
+static void test_bytes_before_the_sync_are_skipped(void **state)
+{
+    const uint8_t junk[] = { 0x00, 0xA5, 0x00, 0x5A, 0xA5, 0xA5 };
+    uint8_t p[3] = { 7, 8, 9 };
+    struct mcu_rx rx;
+    int whole = 0;
+    (void)state;
+
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_LOG, p, sizeof p);
+    mcu_rx_init(&rx);
+    for (size_t i = 0; i < sizeof junk; i++) {
+        assert_int_equal(mcu_rx_push(&rx, junk[i]), 0);
+    }
+    for (size_t i = 0; i < wire_n; i++) {
+        whole += mcu_rx_push(&rx, wire[i]) == 1;
+    }
+    assert_int_equal(whole, 1);
+    assert_int_equal(rx.type, MCU_MSG_LOG);
+    assert_int_equal(rx.len, 3);
+}
+
+static void test_a_length_beyond_the_receive_buffer_is_refused_at_once(void **state)
+{
+    struct mcu_rx rx;
+    (void)state;
+
+    mcu_rx_init(&rx);
+    assert_int_equal(mcu_rx_push(&rx, MCU_SYNC0), 0);
+    assert_int_equal(mcu_rx_push(&rx, MCU_SYNC1), 0);
+    assert_int_equal(mcu_rx_push(&rx, MCU_MSG_FRAME), 0);
+    assert_int_equal(mcu_rx_push(&rx, MCU_PROTO_RX_MAX + 1), IT2_E_CORRUPT);
+}
+
+static void test_sending_cuts_a_long_payload_to_the_maximum(void **state)
+{
+    uint8_t p[MCU_PROTO_MAX_PAYLOAD + 10];
+    (void)state;
+
+    memset(p, 1, sizeof p);
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_LOG, p, sizeof p);
+    assert_int_equal(wire[3], MCU_PROTO_MAX_PAYLOAD);
+    assert_int_equal(wire_n, 4 + MCU_PROTO_MAX_PAYLOAD + 4);
+}
+
+/* ---- parameter storage ---- */
+
+static uint8_t blob_a[1000], blob_b[1500], got[4096];
+
+static void fill(uint8_t *b, size_t n, uint8_t seed)
+{
+    for (size_t i = 0; i < n; i++) {
+        b[i] = (uint8_t)(seed + 7 * i);
+    }
+}
+
+static void test_params_load_of_never_stored_flash_is_nodata(void **state)
+{
+    size_t n = 0;
+    (void)state;
+    assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_E_NODATA);
+}
+
+static void test_params_store_then_load_gives_the_same_bytes(void **state)
+{
+    size_t n = 0;
+    (void)state;
+    fill(blob_a, 999, 3);
+    assert_int_equal(mcu_params_store(blob_a, 999), IT2_OK);
+    assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_OK);
+    assert_int_equal(n, 999);
+    assert_memory_equal(got, blob_a, 999);
+}
+
+static void test_params_newest_store_wins_and_slots_alternate(void **state)
+{
+    size_t n = 0;
+    uint32_t seq = 0;
+    (void)state;
+    fill(blob_a, sizeof blob_a, 1);
+    fill(blob_b, sizeof blob_b, 2);
+    for (int i = 0; i < 5; i++) {
+        const uint8_t *b = i % 2 ? blob_b : blob_a;
+        size_t len = i % 2 ? sizeof blob_b : sizeof blob_a;
+        assert_int_equal(mcu_params_store(b, len), IT2_OK);
+        assert_int_equal(mcu_params_newest(&seq), i % 2);
+        assert_int_equal(seq, (uint32_t)i + 1u);
+        assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_OK);
+        assert_int_equal(n, len);
+        assert_memory_equal(got, b, len);
+    }
+}
+
+static void test_params_damaged_newest_copy_falls_back_to_the_older(void **state)
+{
+    size_t n = 0;
+    (void)state;
+    fill(blob_a, sizeof blob_a, 1);
+    fill(blob_b, sizeof blob_b, 2);
+    assert_int_equal(mcu_params_store(blob_a, sizeof blob_a), IT2_OK);
+    assert_int_equal(mcu_params_store(blob_b, sizeof blob_b), IT2_OK);
+    mcu_fake_slot(1)[MCU_SLOT_HEADER / 4 + 100] &= ~0x10u; /* a bit lost in the data */
+    assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_OK);
+    assert_int_equal(n, sizeof blob_a);
+    assert_memory_equal(got, blob_a, sizeof blob_a);
+}
+
+static void test_params_power_cut_at_any_word_leaves_a_good_copy(void **state)
+{
+    /* erase (1024 words) + data (250) + header (3) + magic (1) */
+    const size_t words = MCU_FAKE_SLOT_WORDS + sizeof blob_a / 4 + 4;
+    (void)state;
+    fill(blob_a, sizeof blob_a, 1);
+    fill(blob_b, sizeof blob_a, 9);
+    for (size_t cut = 0; cut <= words; cut += 1) {
+        size_t n = 0;
+        mcu_fake_reset();
+        assert_int_equal(mcu_params_store(blob_a, sizeof blob_a), IT2_OK);
+        mcu_fake_power_cut_after(cut);
+        int err = mcu_params_store(blob_b, sizeof blob_a);
+        mcu_fake_power_cut_after((size_t)-1);
+        assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_OK);
+        assert_int_equal(n, sizeof blob_a);
+        if (err == IT2_OK) {
+            assert_true(cut >= words);
+            assert_memory_equal(got, blob_b, sizeof blob_a);
+        } else {
+            assert_int_equal(err, IT2_E_IO);
+            assert_memory_equal(got, blob_a, sizeof blob_a);
+        }
+    }
+}
+
+static void test_params_larger_than_a_slot_are_refused(void **state)
+{
+    static uint8_t big[MCU_FAKE_SLOT_WORDS * 4];
+    size_t n = 0;
+    (void)state;
+    assert_int_equal(mcu_params_store(big, sizeof big - MCU_SLOT_HEADER + 1), IT2_E_NOMEM);
+    assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_E_NODATA);
+    assert_int_equal(mcu_params_store(big, sizeof big - MCU_SLOT_HEADER), IT2_OK);
+}
+
+/* Write slot s by hand, in the layout mcu_params.h documents. */
+static void forge_slot(unsigned s, uint32_t seq, const uint8_t *data, size_t n)
+{
+    uint32_t *w = mcu_fake_slot(s);
+    uint32_t head[2] = { seq, (uint32_t)n };
+    memset(w, 0xff, MCU_FAKE_SLOT_WORDS * 4);
+    memcpy(w + MCU_SLOT_HEADER / 4, data, n);
+    w[1] = seq;
+    w[2] = (uint32_t)n;
+    w[3] = it2_crc32(it2_crc32(0u, head, sizeof head), data, n);
+    w[0] = MCU_SLOT_MAGIC;
+}
+
+static void test_params_sequence_numbers_compare_across_wrap(void **state)
+{
+    size_t n = 0;
+    uint32_t seq = 1;
+    (void)state;
+    fill(blob_a, sizeof blob_a, 1);
+    fill(blob_b, sizeof blob_b, 2);
+    forge_slot(0, 0xFFFFFFFFu, blob_a, sizeof blob_a);
+    assert_int_equal(mcu_params_newest(&seq), 0);
+    assert_int_equal(seq, 0xFFFFFFFFu);
+    assert_int_equal(mcu_params_store(blob_b, sizeof blob_b), IT2_OK);
+    assert_int_equal(mcu_params_newest(&seq), 1);
+    assert_int_equal(seq, 0u);
+    assert_int_equal(mcu_params_load(got, sizeof got, &n), IT2_OK);
+    assert_int_equal(n, sizeof blob_b);
+    assert_memory_equal(got, blob_b, sizeof blob_b);
+}
+
+static void test_params_load_into_a_small_buffer_is_refused_untouched(void **state)
+{
+    size_t n = 77;
+    (void)state;
+    fill(blob_a, sizeof blob_a, 1);
+    assert_int_equal(mcu_params_store(blob_a, sizeof blob_a), IT2_OK);
+    memset(got, 0x33, sizeof got);
+    assert_int_equal(mcu_params_load(got, sizeof blob_a - 1, &n), IT2_E_NOMEM);
+    assert_int_equal(n, 77);
+    assert_int_equal(got[0], 0x33);
+}
+
+/* ---- the binding ---- */
+
+static void answer(int32_t seq)
+{
+    struct hal_command c;
+    memset(&c, 0, sizeof c);
+    c.seq = seq;
+    c.action = 2;
+    c.q[0] = (float)seq;
+    assert_int_equal(hal_command_write(&c), IT2_OK);
+}
+
+static void test_hal_delivers_a_frame_and_sends_its_command(void **state)
+{
+    struct hal_frame f, g;
+    struct hal_command c;
+    uint8_t type, p[256];
+    size_t len;
+    (void)state;
+
+    sample_frame(&f, 0);
+    rx_frame(&f);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_OK);
+    assert_int_equal(g.seq, 0);
+    assert_memory_equal(g.ranges_m, f.ranges_m, sizeof f.ranges_m);
+    answer(0);
+    assert_int_equal(tx_message(0, &type, p, &len), 0);
+    assert_int_equal(type, MCU_MSG_COMMAND);
+    assert_int_equal(mcu_command_decode(p, len, &c), IT2_OK);
+    assert_int_equal(c.seq, 0);
+    assert_int_equal(c.action, 2);
+}
+
+static void test_hal_answers_a_repeated_frame_from_cache_and_never_delivers_it(void **state)
+{
+    struct hal_frame f, g;
+    struct hal_command c;
+    struct mcu_bye bye;
+    uint8_t type, p[256];
+    size_t len;
+    (void)state;
+
+    sample_frame(&f, 4);
+    rx_frame(&f);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_OK);
+    answer(4);
+    rx_frame(&f);  /* the bridge lost the answer and repeats */
+    sample_frame(&f, 5);
+    rx_frame(&f);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_OK);
+    assert_int_equal(g.seq, 5);
+    assert_int_equal(tx_count(), 2);
+    assert_int_equal(tx_message(1, &type, p, &len), 0);
+    assert_int_equal(mcu_command_decode(p, len, &c), IT2_OK);
+    assert_int_equal(c.seq, 4);
+    assert_true(c.q[0] == 4.0f);
+    hal_mcu_stats(&bye);
+    assert_int_equal(bye.frames, 2);
+    assert_int_equal(bye.repeats, 1);
+}
+
+static void test_hal_ignores_a_stale_frame_unless_it_says_done(void **state)
+{
+    struct hal_frame f, g;
+    struct mcu_bye bye;
+    (void)state;
+
+    sample_frame(&f, 9);
+    rx_frame(&f);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_OK);
+    answer(9);
+    sample_frame(&f, 3);
+    rx_frame(&f);
+    f.done = 1;
+    rx_frame(&f);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_OK);
+    assert_int_equal(g.seq, 3);
+    assert_int_equal(g.done, 1);
+    hal_mcu_stats(&bye);
+    assert_int_equal(bye.stale, 1);
+}
+
+static void test_hal_reports_a_damaged_frame_as_corrupt_and_reads_on(void **state)
+{
+    struct hal_frame f, g;
+    struct mcu_bye bye;
+    (void)state;
+
+    sample_frame(&f, 1);
+    uint8_t p[MCU_FRAME_BYTES];
+    mcu_frame_encode(&f, p);
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_FRAME, p, sizeof p);
+    wire[20] ^= 0x40u;
+    mcu_fake_rx(wire, wire_n);
+    rx_frame(&f);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_E_CORRUPT);
+    assert_int_equal(hal_frame_read(&g, 1000), IT2_OK);
+    assert_int_equal(g.seq, 1);
+    hal_mcu_stats(&bye);
+    assert_int_equal(bye.corrupt, 1);
+}
+
+static void test_hal_timeout_stops_the_motors(void **state)
+{
+    struct hal_frame g;
+    struct hal_command c;
+    uint8_t type, p[256];
+    size_t len;
+    (void)state;
+
+    assert_int_equal(hal_frame_read(&g, 50), IT2_E_TIMEOUT);
+    assert_int_equal(tx_count(), 1);
+    assert_int_equal(tx_message(0, &type, p, &len), 0);
+    assert_int_equal(type, MCU_MSG_COMMAND);
+    assert_int_equal(mcu_command_decode(p, len, &c), IT2_OK);
+    assert_int_equal(c.seq, -1);
+    assert_int_equal(c.action, -1);
+    assert_true(c.left_mps == 0.0f && c.right_mps == 0.0f);
+}
+
+static void rx_config(uint8_t algo, uint32_t timeout_ms)
+{
+    struct mcu_config k = { 17u, timeout_ms, MCU_CFG_LEARN, algo };
+    uint8_t p[MCU_CONFIG_BYTES];
+    mcu_config_encode(&k, p);
+    wire_n = 0;
+    mcu_tx_frame(wire_putc, MCU_MSG_CONFIG, p, sizeof p);
+    mcu_fake_rx(wire, wire_n);
+}
+
+static void test_hal_config_read_says_hello_and_takes_only_what_it_can_run(void **state)
+{
+    struct mcu_config k;
+    uint8_t type, p[256];
+    size_t len;
+    (void)state;
+
+    rx_config(1, 5000);
+    rx_config(MCU_ALGO_IT2FNN, 0);
+    rx_config(MCU_ALGO_IT2FNN, 2500);
+    assert_int_equal(hal_mcu_config_read(&k, 100), IT2_E_INVAL);
+    assert_int_equal(hal_mcu_config_read(&k, 100), IT2_E_INVAL);
+    assert_int_equal(hal_mcu_config_read(&k, 100), IT2_OK);
+    assert_int_equal(k.seed, 17u);
+    assert_int_equal(k.frame_timeout_ms, 2500u);
+    assert_int_equal(tx_message(0, &type, p, &len), 0);
+    assert_int_equal(type, MCU_MSG_HELLO);
+    assert_int_equal(mcu_get32(p), MCU_PROTO_VERSION);
+    assert_int_equal(hal_mcu_config_read(&k, 3000), IT2_E_TIMEOUT);
+    assert_true(tx_count() >= 3 + 3); /* one HELLO a second while waiting */
+}
+
+static void test_hal_log_sends_the_value_and_the_message(void **state)
+{
+    uint8_t type, p[256];
+    size_t len;
+    (void)state;
+
+    hal_log("motors stopped", -62);
+    assert_int_equal(tx_message(0, &type, p, &len), 0);
+    assert_int_equal(type, MCU_MSG_LOG);
+    assert_int_equal((int32_t)mcu_get32(p), -62);
+    assert_int_equal(len, 4 + strlen("motors stopped"));
+    assert_memory_equal(p + 4, "motors stopped", len - 4);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_frame_survives_encoding_and_receipt_bit_for_bit, setup),
+        cmocka_unit_test_setup(test_command_and_config_round_trip, setup),
+        cmocka_unit_test_setup(test_payload_of_the_wrong_length_does_not_decode, setup),
+        cmocka_unit_test_setup(test_any_flipped_bit_drops_the_frame_and_a_later_one_gets_through, setup),
+        cmocka_unit_test_setup(test_bytes_before_the_sync_are_skipped, setup),
+        cmocka_unit_test_setup(test_a_length_beyond_the_receive_buffer_is_refused_at_once, setup),
+        cmocka_unit_test_setup(test_sending_cuts_a_long_payload_to_the_maximum, setup),
+        cmocka_unit_test_setup(test_params_load_of_never_stored_flash_is_nodata, setup),
+        cmocka_unit_test_setup(test_params_store_then_load_gives_the_same_bytes, setup),
+        cmocka_unit_test_setup(test_params_newest_store_wins_and_slots_alternate, setup),
+        cmocka_unit_test_setup(test_params_damaged_newest_copy_falls_back_to_the_older, setup),
+        cmocka_unit_test_setup(test_params_power_cut_at_any_word_leaves_a_good_copy, setup),
+        cmocka_unit_test_setup(test_params_larger_than_a_slot_are_refused, setup),
+        cmocka_unit_test_setup(test_params_sequence_numbers_compare_across_wrap, setup),
+        cmocka_unit_test_setup(test_params_load_into_a_small_buffer_is_refused_untouched, setup),
+        cmocka_unit_test_setup(test_hal_delivers_a_frame_and_sends_its_command, setup),
+        cmocka_unit_test_setup(test_hal_answers_a_repeated_frame_from_cache_and_never_delivers_it, setup),
+        cmocka_unit_test_setup(test_hal_ignores_a_stale_frame_unless_it_says_done, setup),
+        cmocka_unit_test_setup(test_hal_reports_a_damaged_frame_as_corrupt_and_reads_on, setup),
+        cmocka_unit_test_setup(test_hal_timeout_stops_the_motors, setup),
+        cmocka_unit_test_setup(test_hal_config_read_says_hello_and_takes_only_what_it_can_run, setup),
+        cmocka_unit_test_setup(test_hal_log_sends_the_value_and_the_message, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
