@@ -125,15 +125,13 @@ double World::ray_fraction(Point from, Point to, const b2Fixture* skip) const
     return hit.fraction();
 }
 
-}  // namespace it2sim
-
-namespace it2sim {
-
 namespace {
+
 std::string what_is(int obstacle)
 {
     return obstacle < 0 ? "a wall" : "obstacles[" + std::to_string(obstacle) + "]";
 }
+
 }  // namespace
 
 void check_placement(const Map& map, const World& world, double robot_radius,

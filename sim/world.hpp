@@ -46,10 +46,6 @@ private:
     std::vector<int> owner_;              // obstacle index per fixture, -1 = wall
 };
 
-}  // namespace it2sim
-
-namespace it2sim {
-
 // Throws MapError when the start disc (radius robot_radius) overlaps an
 // obstacle or wall, when the goal lies inside an obstacle, or when the
 // start is already within goal_radius of the goal.
