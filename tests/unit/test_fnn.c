@@ -124,10 +124,11 @@ static void test_init_weights_are_uniform_within_a_hundredth(void **state)
             sum += w;
         }
     }
-    assert_true(lo < -0.0099f && hi > 0.0099f);
-    /* sd of the mean: 0.01 / sqrt(3 n); 5 sd */
-    assert_true(fabs(sum / (IT2_N_OUT * FNN_RULES)) <
-                5 * 0.01 / sqrt(3.0 * IT2_N_OUT * FNN_RULES));
+    /* n draws spread over the range (each end within 10/n of it: missed
+     * with probability e^-5) and centre on 0 (5 sd of the mean). */
+    const double n = IT2_N_OUT * FNN_RULES;
+    assert_true(lo < -0.01 * (1.0 - 10.0 / n) && hi > 0.01 * (1.0 - 10.0 / n));
+    assert_true(fabs(sum / n) < 5 * 0.01 / sqrt(3.0 * n));
     assert_true(net.rates.w == 0.5f && net.rates.centre == 0.2f);
     assert_true(net.rates.sigma == 0.1f && net.rates.sigma_min == 0.05f);
     assert_int_equal(net.refused, 0);
@@ -185,19 +186,40 @@ static void test_q_is_the_firing_weighted_average_of_the_weights(void **state)
     }
 }
 
-/* As for the IT2FNN: the float gradient's error scales with the largest
- * component of its group; measured worst 1.3e-6 (sets) and 7.4e-7
- * (weights) of it over 6 cases; double differences good to ~1e-9. */
-#define GRAD_TOL 2e-5
+/* Gradient tolerance as for the IT2FNN (test_it2fnn.c): K u times the
+ * size of the terms summed, max|w| L for a set component (L = |x - c| /
+ * sigma^2 or (x - c)^2 / sigma^3), 1 for a weight, plus the largest
+ * component of the group. Measured worst over 60 cases in each
+ * configuration of mk/net.mk: 3.9 u (6 sets), 4.2 u (3 sets), 2.2 u
+ * (diagonal). */
+#define GRAD_K 32.0
+#define U32 (FLT_EPSILON / 2)
+#define FIRE_MIN 1e-3f /* below: far from every rule, skipped (see IT2FNN) */
 
-static void check_gradient(unsigned k, const float x[IT2_N_IN])
+static double term_scale(size_t n, const float x[IT2_N_IN], unsigned k)
+{
+    if (n >= N_SET_PARAMS)
+        return 1.0;
+    const struct fnn_set *s = &net.p.sets[n / 2 / FNN_SETS][n / 2 % FNN_SETS];
+    double dx = fabs(x[n / 2 / FNN_SETS] - s->c), sg = s->sigma, w = 0.0;
+    for (size_t r = 0; r < FNN_RULES; r++)
+        w = fmax(w, fabs(net.p.w[k][r]));
+    return w * (n % 2 ? dx * dx / (sg * sg * sg) : dx / (sg * sg));
+}
+
+/* Check the gradient of output k at x; 0 when the case is skipped. */
+static int check_gradient(unsigned k, const float x[IT2_N_IN])
 {
     struct net_fd_fuzzy ctx = ctx_at(x);
     double max_s = 0.0, max_w = 0.0;
-    float q;
+    float q, fire = 0.0f;
 
     assert_int_equal(fnn_gradient(&net, x, k, &q, &grad), IT2_OK);
     assert_true(q == q_of(x, k));
+    for (size_t r = 0; r < FNN_RULES; r++)
+        fire = fmaxf(fire, net.fire[r]);
+    if (fire < FIRE_MIN)
+        return 0;
     pack(k, &grad);
     for (size_t i = 0; i < N_PARAMS; i++) {
         /* smooth everywhere: no switch points in a type-1 network */
@@ -208,23 +230,28 @@ static void check_gradient(unsigned k, const float x[IT2_N_IN])
             max_w = fmax(max_w, fabs(fd[i]));
     }
     assert_true(max_s > 0.0 && max_w > 0.0);
-    for (size_t i = 0; i < N_PARAMS; i++)
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        double group = i < N_SET_PARAMS ? max_s : max_w;
         assert_true(fabs(gtheta[i] - fd[i]) <=
-                    GRAD_TOL * (i < N_SET_PARAMS ? max_s : max_w));
+                    GRAD_K * U32 * (term_scale(i, x, k) + group));
+    }
+    return 1;
 }
 
 static void test_gradient_matches_central_differences_in_double(void **state)
 {
     struct it2_rng rng;
+    int cases = 0;
     it2_rng_seed(&rng, 5u);
-    for (int c = 0; c < 4; c++) {
+    for (int c = 0; cases < 4 && c < 40; c++) {
         float x[IT2_N_IN];
         init(50u + (uint32_t)c);
         if (c % 2)
             randomise(&rng);
         random_x(&rng, x);
-        check_gradient((unsigned)c % IT2_N_OUT, x);
+        cases += check_gradient((unsigned)c % IT2_N_OUT, x);
     }
+    assert_int_equal(cases, 4); /* the check is not vacuous */
 }
 
 /* One update at x towards target; 1 if (target - Q(x))^2 went down. */
@@ -251,7 +278,32 @@ static void test_update_reduces_the_squared_error_at_that_input(void **state)
     }
 }
 
-static void test_update_at_small_rates_reduces_the_error_anywhere(void **state)
+/* Scale the rates so that the first-order change of Q_a at x is half the
+ * error: a step that size must reduce the error, for any parameters. */
+static void rates_for_half_step(const float x[IT2_N_IN], unsigned a)
+{
+    double gw = 0.0, gc = 0.0, gs = 0.0;
+    float q;
+    assert_int_equal(fnn_gradient(&net, x, a, &q, &grad), IT2_OK);
+    for (size_t r = 0; r < FNN_RULES; r++)
+        gw += (double)grad.w[r] * grad.w[r];
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < FNN_SETS; j++) {
+            gc += (double)grad.sets[i][j].c * grad.sets[i][j].c;
+            gs += (double)grad.sets[i][j].sigma * grad.sets[i][j].sigma;
+        }
+    }
+    double scale = 0.5 / (net.rates.w * gw + net.rates.centre * gc +
+                          net.rates.sigma * gs);
+    net.rates.w *= (float)scale;
+    net.rates.centre *= (float)scale;
+    net.rates.sigma *= (float)scale;
+}
+
+/* The spec's rates can overshoot with weights of order 1 (docs/model.md);
+ * a step in the linear regime must still go downhill everywhere. */
+static void test_update_in_the_linear_regime_reduces_the_error_anywhere(
+    void **state)
 {
     struct it2_rng rng;
     it2_rng_seed(&rng, 7u);
@@ -260,10 +312,8 @@ static void test_update_at_small_rates_reduces_the_error_anywhere(void **state)
         unsigned a = (unsigned)c % IT2_N_OUT;
         init(70u + (uint32_t)c);
         randomise(&rng);
-        net.rates.w *= 0.01f;
-        net.rates.centre *= 0.01f;
-        net.rates.sigma *= 0.01f;
         random_x(&rng, x);
+        rates_for_half_step(x, a);
         assert_true(update_reduces_error(x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
     }
 }
@@ -396,7 +446,7 @@ int main(void)
         cmocka_unit_test(test_q_is_the_firing_weighted_average_of_the_weights),
         cmocka_unit_test(test_gradient_matches_central_differences_in_double),
         cmocka_unit_test(test_update_reduces_the_squared_error_at_that_input),
-        cmocka_unit_test(test_update_at_small_rates_reduces_the_error_anywhere),
+        cmocka_unit_test(test_update_in_the_linear_regime_reduces_the_error_anywhere),
         cmocka_unit_test(test_update_step_is_eta_times_error_times_gradient),
         cmocka_unit_test(test_update_raises_sigma_to_the_floor),
         cmocka_unit_test(test_non_finite_target_is_refused_and_counted),
