@@ -74,6 +74,7 @@ void fnn_init(struct fnn *net, struct it2_rng *rng)
     for (size_t r = 0; r < FNN_RULES; r++)
         net->fire[r] = 0.0f;
     net->fire_sum = 0.0f;
+    net->fire_inv = 0.0f;
     net->refused = 0;
 }
 
@@ -86,13 +87,15 @@ int fnn_fire(struct fnn *net, const float x[IT2_N_IN])
             return IT2_E_RANGE;
         for (size_t j = 0; j < FNN_SETS; j++) {
             const struct fnn_set *s = &net->p.sets[i][j];
-            net->grade[i * FNN_SETS + j] = it2_gauss(s->c, s->sigma, x[i]);
+            float g = it2_gauss(s->c, s->sigma, x[i]);
+            net->grade[i * FNN_SETS + j] = g < FNN_GRADE_MIN ? 0.0f : g;
         }
     }
     fire_rules(net->grade, net->fire);
     for (size_t r = 0; r < FNN_RULES; r++)
         sum += net->fire[r];
     net->fire_sum = sum;
+    net->fire_inv = sum > 0.0f ? 1.0f / sum : 0.0f;
     return sum > 0.0f ? IT2_OK : IT2_E_NOFIRE;
 }
 
@@ -137,18 +140,20 @@ static void grade_grads(const struct fnn *net, size_t k, float q,
             acc[i * FNN_SETS + sets[i]] += d * others[i];
     }
     for (size_t m = 0; m < N_GRADES; m++)
-        acc[m] /= net->fire_sum;
+        acc[m] *= net->fire_inv;
 }
 
-/* dQ/d(c, sigma) of set j of input i from its grade gradient. */
+/* dQ/d(c, sigma) of set j of input i from its grade gradient; 0 where
+ * the grade was cut to 0 (the network is flat in that set there). */
 static void set_grad(const struct fnn *net, const float x[IT2_N_IN],
                      const float acc[N_GRADES], size_t i, size_t j,
                      struct fnn_set *g)
 {
     const struct fnn_set *s = &net->p.sets[i][j];
-    float d_c, d_sigma, a = acc[i * FNN_SETS + j];
+    float d_c = 0.0f, d_sigma = 0.0f, a = acc[i * FNN_SETS + j];
 
-    (void)it2_gauss_deriv(s->c, s->sigma, x[i], &d_c, &d_sigma);
+    if (net->grade[i * FNN_SETS + j] > 0.0f)
+        (void)it2_gauss_deriv(s->c, s->sigma, x[i], &d_c, &d_sigma);
     g->c = a * d_c;
     g->sigma = a * d_sigma;
 }
@@ -166,7 +171,7 @@ int fnn_gradient(struct fnn *net, const float x[IT2_N_IN], unsigned k,
         return err;
     *q = output(net, k);
     for (size_t r = 0; r < FNN_RULES; r++)
-        g->w[r] = net->fire[r] / net->fire_sum;
+        g->w[r] = net->fire[r] * net->fire_inv;
     grade_grads(net, k, *q, acc);
     for (size_t i = 0; i < IT2_N_IN; i++)
         for (size_t j = 0; j < FNN_SETS; j++)
@@ -197,7 +202,7 @@ static int step_is_finite(const struct fnn *net, const float x[IT2_N_IN],
     int ok = 1;
 
     for (size_t r = 0; r < FNN_RULES; r++)
-        ok &= it2_isfinite(w[r] + ew * (net->fire[r] / net->fire_sum));
+        ok &= it2_isfinite(w[r] + ew * (net->fire[r] * net->fire_inv));
     for (size_t i = 0; i < IT2_N_IN; i++) {
         for (size_t j = 0; j < FNN_SETS; j++) {
             struct fnn_set s;
@@ -215,7 +220,7 @@ static void apply_step(struct fnn *net, const float x[IT2_N_IN], size_t k,
     float ew = net->rates.w * e;
 
     for (size_t r = 0; r < FNN_RULES; r++)
-        w[r] += ew * (net->fire[r] / net->fire_sum);
+        w[r] += ew * (net->fire[r] * net->fire_inv);
     for (size_t i = 0; i < IT2_N_IN; i++) {
         for (size_t j = 0; j < FNN_SETS; j++) {
             struct fnn_set *s = &net->p.sets[i][j];

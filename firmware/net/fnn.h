@@ -15,6 +15,12 @@
 #include "common/it2_rng.h"
 #include "agent/it2_model.h"
 
+/* Grades below this count as 0: a product of four grades then stays a
+ * normal float (>= 1e-36 > FLT_MIN), where subnormal firings made a host
+ * update 5x slower (x86 assists) for no change in Q above 1e-9 relative.
+ * The Gaussian is thus cut at |x - c| > 6.4 sigma. */
+#define FNN_GRADE_MIN 1e-9f
+
 /* A type-1 Gaussian set N(c, sigma; x). */
 struct fnn_set {
     float c;      /* centre, normalised input units */
@@ -34,6 +40,7 @@ struct fnn {
     float grade[IT2_N_IN * FNN_SETS]; /* set j of input i at [i*FNN_SETS+j] */
     float fire[FNN_RULES];            /* firing of each rule, 0..1 */
     float fire_sum;                   /* sum of fire, > 0 after a forward */
+    float fire_inv;                   /* 1 / fire_sum */
     uint32_t refused;                 /* updates refused as non-finite */
 };
 
@@ -50,7 +57,8 @@ struct fnn_grad {
  * the order w[0][0], w[0][1], .., the IT2FNN's rates, refused = 0. */
 void fnn_init(struct fnn *net, struct it2_rng *rng);
 
-/* Grades and rule firings at x into net->grade, fire, fire_sum.
+/* Grades (cut below FNN_GRADE_MIN) and rule firings at x into
+ * net->grade, fire, fire_sum, fire_inv.
  * Returns IT2_OK; IT2_E_RANGE for a non-finite x; IT2_E_NOFIRE when every
  * firing is 0 (x far outside every set). */
 int fnn_fire(struct fnn *net, const float x[IT2_N_IN]);

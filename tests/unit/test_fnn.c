@@ -159,13 +159,29 @@ static void test_firing_is_the_product_of_the_rule_sets(void **state)
         for (size_t i = 0; i < IT2_N_IN; i++) {
             const struct fnn_set *s =
                 &net.p.sets[i][net_fd_rule_set(r, FNN_SETS, DIAGONAL, i)];
-            f *= it2_gauss(s->c, s->sigma, x[i]);
+            float g = it2_gauss(s->c, s->sigma, x[i]);
+            f *= g < FNN_GRADE_MIN ? 0.0f : g;
         }
         /* three float products (< 1.8e-7 relative), subnormals absolute */
         assert_true(fabs(net.fire[r] - f) <= 2e-7 * f + FLT_MIN);
         sum += f;
     }
     assert_true(fabs(net.fire_sum - sum) <= 1e-5 * sum);
+}
+
+static void test_grades_below_the_cut_count_as_zero(void **state)
+{
+    /* set 0 of input 0 (centre c, sigma s): x 7 sigma away grades 2e-11 */
+    float x[IT2_N_IN] = {0.0f, 0.5f, 0.5f, 0.0f}, q[IT2_N_OUT];
+    init(3u);
+    const struct fnn_set *s = &net.p.sets[0][0];
+    x[0] = s->c + 7.0f * s->sigma;
+    assert_true(it2_gauss(s->c, s->sigma, x[0]) > 0.0f);
+    assert_int_equal(fnn_forward(&net, x, q), IT2_OK);
+    assert_true(net.grade[0] == 0.0f);
+    x[0] = s->c + 6.0f * s->sigma; /* 1.5e-8: kept */
+    assert_int_equal(fnn_forward(&net, x, q), IT2_OK);
+    assert_true(net.grade[0] == it2_gauss(s->c, s->sigma, x[0]));
 }
 
 static void test_q_is_the_firing_weighted_average_of_the_weights(void **state)
@@ -443,6 +459,7 @@ int main(void)
         cmocka_unit_test(test_init_weights_are_uniform_within_a_hundredth),
         cmocka_unit_test(test_same_seed_gives_identical_parameters),
         cmocka_unit_test(test_firing_is_the_product_of_the_rule_sets),
+        cmocka_unit_test(test_grades_below_the_cut_count_as_zero),
         cmocka_unit_test(test_q_is_the_firing_weighted_average_of_the_weights),
         cmocka_unit_test(test_gradient_matches_central_differences_in_double),
         cmocka_unit_test(test_update_reduces_the_squared_error_at_that_input),
