@@ -111,7 +111,8 @@ int it2fnn_forward(struct it2fnn *net, const float x[IT2_N_IN],
     for (size_t k = 0; err == IT2_OK && k < IT2_N_OUT; k++) {
         struct km_result res;
         err = reduce(net, k, &res);
-        q[k] = 0.5f * (res.y_l + res.y_r);
+        if (err == IT2_OK)
+            q[k] = 0.5f * (res.y_l + res.y_r);
     }
     return err;
 }

@@ -56,8 +56,9 @@ void it2fnn_init(struct it2fnn *net, struct it2_rng *rng);
 int it2fnn_fire(struct it2fnn *net, const float x[IT2_N_IN]);
 
 /* Q of every output at x. Fires the rules and re-sorts every order[k].
- * Returns IT2_OK; IT2_E_RANGE for a non-finite x; IT2_E_NOFIRE when no
- * rule fires at all (x far outside every set). */
+ * Returns IT2_OK; IT2_E_RANGE for a non-finite x (or weights so large
+ * that the type reduction's sums overflow); IT2_E_NOFIRE when no rule
+ * fires at all (x far outside every set); q is then unspecified. */
 int it2fnn_forward(struct it2fnn *net, const float x[IT2_N_IN],
                    float q[IT2_N_OUT]);
 
