@@ -1,0 +1,438 @@
+/* Interval weighted centroid: Karnik-Mendel, Enhanced KM and EIASC (km.h).
+ *
+ * One routine solves both ends. The left end is a minimisation over the
+ * switch point k (the first k rules in ascending c take hi, the rest lo);
+ * the right end of (c, lo, hi) is minus the left end of the mirrored
+ * problem (-c, order read backwards), whose switch point k' is n - r.
+ * Negation is exact, so both ends share one proof and one set of tests.
+ *
+ * Every variant keeps running sums a = sum f c and b = sum f of the
+ * current vertex and moves the switch point one rule at a time, updating
+ * the sums in O(1) per rule crossed. Nothing is stored per rule. See
+ * docs/km.md for the theorem the stopping rules rest on and for why each
+ * decision is taken on the vertex it is taken on (float conditioning).
+ */
+#include "km/km.h"
+
+#include <float.h>
+#include <stddef.h>
+
+/* The sums are recomputed afresh when removing a rule's firing leaves the
+ * denominator below this fraction of its peak: each subtraction leaves an
+ * error of an ulp of the peak, a large relative error of a denominator
+ * that has collapsed (tiny firings next to big ones). At 1/8 at most 3 bits
+ * are lost; in nearly every call the refresh never runs. */
+#define KM_REFRESH_FRACTION 0.125f
+
+/* Rounding operations a running sum may have been through, per rule: the
+ * whole-box pass, the first walk, the walk back. A bound, not an estimate;
+ * it only decides when the exact-sign test km_gap_sign is worth its O(n). */
+#define KM_ERR_OPS_PER_RULE 4.0f
+
+/* Whole-box sums, in rule index order. */
+struct km_sums {
+    float slc;  /* sum lo c */
+    float sl;   /* sum lo */
+    float shc;  /* sum hi c */
+    float sh;   /* sum hi */
+    float shac; /* sum hi |c|: bounds |a| of every vertex */
+};
+
+/* The rules in ascending order of sgn * c: position p is rule
+ * ord[p * step]. */
+struct km_view {
+    const float *c;
+    const float *lo;
+    const float *hi;
+    const km_idx_t *ord;
+    ptrdiff_t step; /* +1, or -1 for the mirrored (right-end) problem */
+    float sgn;      /* +1, or -1 for the mirrored problem */
+    size_t n;
+    float err_a;    /* bound on the rounding error of a running a */
+    float err_b;    /* bound on the rounding error of a running b */
+};
+
+/* A vertex of the firing box and its sums. */
+struct km_state {
+    size_t k;   /* the first k positions take hi, the rest lo */
+    float a;    /* sum f c (c signed by sgn) */
+    float b;    /* sum f */
+    float peak; /* largest b since a and b were last summed afresh */
+};
+
+/* Own test rather than it2_isfinite: this file then needs no other object
+ * of the firmware. Infinity and NaN are the only floats with x - x != 0. */
+static int km_finite(float x)
+{
+    return x - x == 0.0f;
+}
+
+static inline float km_abs(float x)
+{
+    return x < 0.0f ? -x : x;
+}
+
+static inline size_t km_rule(const struct km_view *v, size_t p)
+{
+    return v->ord[(ptrdiff_t)p * v->step];
+}
+
+static inline float km_c(const struct km_view *v, size_t p)
+{
+    return v->sgn * v->c[km_rule(v, p)];
+}
+
+/* a and b of the vertex with switch point k, summed afresh. */
+static void km_sums_at(const struct km_view *v, size_t k, float *a, float *b)
+{
+    float sa = 0.0f;
+    float sb = 0.0f;
+
+    for (size_t p = 0; p < v->n; p++) {
+        size_t i = km_rule(v, p);
+        float f = p < k ? v->hi[i] : v->lo[i];
+        sa += v->sgn * v->c[i] * f;
+        sb += f;
+    }
+    *a = sa;
+    *b = sb;
+}
+
+/* Sign of sum f (c - cs) over the vertex with switch point k, each term
+ * formed before summing, so rules at cs (the one being decided and any
+ * tied with it) add exactly nothing however large their firing. */
+static int km_gap_sign(const struct km_view *v, size_t k, float cs)
+{
+    float g = 0.0f;
+
+    for (size_t p = 0; p < v->n; p++) {
+        size_t i = km_rule(v, p);
+        float f = p < k ? v->hi[i] : v->lo[i];
+        g += f * (v->sgn * v->c[i] - cs);
+    }
+    return (g > 0.0f) - (g < 0.0f);
+}
+
+/* Smallest switch point whose vertex has a nonzero denominator. Only a box
+ * with every lo zero has vertices without firing: those where no rule
+ * taking hi fires. */
+static size_t km_first_valid(const struct km_view *v, float sl)
+{
+    size_t p = 0;
+
+    if (sl > 0.0f) {
+        return 0;
+    }
+    while (p + 1 < v->n && !(v->hi[km_rule(v, p)] > 0.0f)) {
+        p++;
+    }
+    return p + 1;
+}
+
+/* Give the rules below position k0 their upper firing. */
+static void km_walk_to(const struct km_view *v, struct km_state *s,
+                       size_t k0)
+{
+    float a = s->a, b = s->b;
+
+    for (size_t k = s->k; k < k0; k++) {
+        size_t i = km_rule(v, k);
+        float d = v->hi[i] - v->lo[i];
+        a += v->sgn * v->c[i] * d;
+        b += d;
+    }
+    s->a = a;
+    s->b = b;
+    s->k = k0 > s->k ? k0 : s->k;
+    if (b > s->peak) {
+        s->peak = b;
+    }
+}
+
+/* Give the next rules their upper firing while c_k < y. On locals: the
+ * compiler must assume the input arrays may alias *s. */
+static void km_walk_up(const struct km_view *v, struct km_state *s, float y)
+{
+    float a = s->a, b = s->b;
+    size_t k = s->k;
+
+    while (k < v->n) {
+        size_t i = km_rule(v, k);
+        float ck = v->sgn * v->c[i];
+        float d;
+        if (!(ck < y)) {
+            break;
+        }
+        d = v->hi[i] - v->lo[i];
+        a += ck * d;
+        b += d;
+        k++;
+    }
+    s->a = a;
+    s->b = b;
+    s->k = k;
+    if (b > s->peak) {
+        s->peak = b;
+    }
+}
+
+/* Sign of c_{k-1} - y(k-1) from the vertex k-1 whose sums are a1, b1:
+ * the running gap where it is clear of its rounding bound, else exact. */
+static int km_gap_lower(const struct km_view *v, size_t k1, float ck,
+                        float a1, float b1)
+{
+    float gap = a1 - ck * b1;
+    float err = v->err_a + km_abs(ck) * v->err_b;
+
+    if (gap < -err) {
+        return -1;
+    }
+    if (gap > err) {
+        return 1;
+    }
+    return km_gap_sign(v, k1, ck);
+}
+
+/* Walk k down from *s while c_{k-1} > y (KM's step), or for one rule
+ * whatever y says if the step has not moved yet (the stopping test), each
+ * rule moved only if giving it its lower firing lowers the centroid. That
+ * is decided on the vertex where the rule takes lo: deciding on y(k), as
+ * plain KM does, or on a running a - c b that still holds big firings at
+ * c_{k-1}, is ill-conditioned: the centroids of the two vertices can differ
+ * by the rounding times b(k) / b(k-1), without bound (docs/km.md). Returns
+ * 1 if k moved. */
+static int km_walk_down(const struct km_view *v, struct km_state *s,
+                        size_t kmin, float y, int moved)
+{
+    float a = s->a, b = s->b, peak = s->peak;
+    size_t k = s->k;
+
+    while (k > kmin) {
+        size_t i = km_rule(v, k - 1);
+        float ck = v->sgn * v->c[i];
+        float d = v->hi[i] - v->lo[i];
+        float a1 = a - ck * d;
+        float b1 = b - d;
+        float peak1 = peak;
+
+        if (!(ck > y) && moved) {
+            break;
+        }
+        if (!(b1 >= peak * KM_REFRESH_FRACTION)) {
+            km_sums_at(v, k - 1, &a1, &b1);
+            peak1 = b1;
+        }
+        if (km_gap_lower(v, k - 1, ck, a1, b1) >= 0) {
+            break;
+        }
+        a = a1;
+        b = b1;
+        peak = peak1;
+        k--;
+        moved = 1;
+    }
+    s->a = a;
+    s->b = b;
+    s->peak = peak;
+    s->k = k;
+    return moved;
+}
+
+/* KM and EKM iterations from the vertex in *s: y = a / b, then k moves to
+ * the nearest switch point consistent with y (c_{k-1} <= y <= c_k), until
+ * it no longer moves. Once y comes from a vertex it can only fall
+ * (docs/km.md), so after the first step k only moves down and every step
+ * that does not stop lowers k: rounding cannot make it cycle. The first
+ * step may also move up: KM's start, decided on the midpoint centroid
+ * rather than on a vertex, may stop short by a rounding. */
+static int km_iterate(const struct km_view *v, struct km_state *s,
+                      size_t kmin, float *y)
+{
+    for (int it = 0; it < KM_MAX_ITER; it++) {
+        float yk = s->a / s->b;
+        size_t k = s->k;
+
+        if (it == 0) {
+            km_walk_up(v, s, yk);
+        }
+        if (!km_walk_down(v, s, kmin, yk, s->k != k)) {
+            *y = yk;
+            return IT2_OK;
+        }
+    }
+    return IT2_E_NOCONV;
+}
+
+/* EIASC: from all-lo, give rules their upper firing in ascending c until
+ * the centroid no longer exceeds the next consequent. Each test is taken
+ * on the vertex where the rule in question takes lo, and the sums only
+ * grow, so no test is ill-conditioned. Bounded by n. The hot loop of the
+ * default algorithm, so written out on locals. */
+static void km_eiasc(const struct km_view *v, struct km_state *s, float *y)
+{
+    const km_idx_t *q = v->ord;
+    float a = s->a;
+    float b = s->b;
+    size_t k = 0;
+
+    for (; k < v->n; k++, q += v->step) {
+        size_t i = *q;
+        float ck = v->sgn * v->c[i];
+        float d;
+        if (b > 0.0f && a <= ck * b) {
+            break;
+        }
+        d = v->hi[i] - v->lo[i];
+        a += ck * d;
+        b += d;
+    }
+    s->k = k;
+    s->a = a;
+    s->b = b;
+    *y = a / b;
+}
+
+/* Left end of the problem seen through v: *y and its switch point *k.
+ * k_ekm is EKM's starting switch point. */
+static int km_side(const struct km_view *v, enum km_algo algo,
+                   const struct km_sums *t, size_t k_ekm, float *y,
+                   size_t *k)
+{
+    struct km_state s = { 0, t->slc, t->sl, t->sl };
+    size_t kmin = km_first_valid(v, t->sl);
+    int err = IT2_OK;
+
+    if (algo == KM_ALGO_EIASC) {
+        km_eiasc(v, &s, y);
+    } else if (algo == KM_ALGO_KM) {
+        /* KM starts from the centroid of the box's midpoint firing. */
+        float y0 = (t->slc + t->shc) / (t->sl + t->sh);
+        km_walk_up(v, &s, y0);
+        km_walk_to(v, &s, kmin);
+        err = km_iterate(v, &s, kmin, y);
+    } else {
+        km_walk_to(v, &s, k_ekm > kmin ? k_ekm : kmin);
+        err = km_iterate(v, &s, kmin, y);
+    }
+    *k = s.k;
+    return err;
+}
+
+/* Two interleaved partial sums halve the add latency chain of this pass,
+ * the one part of every call that touches all n rules. */
+static void km_sum(const float *c, const float *lo, const float *hi,
+                   size_t n, struct km_sums *t)
+{
+    float slc0 = 0.0f, sl0 = 0.0f, shc0 = 0.0f, sh0 = 0.0f, sa0 = 0.0f;
+    float slc1 = 0.0f, sl1 = 0.0f, shc1 = 0.0f, sh1 = 0.0f, sa1 = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        slc0 += lo[i] * c[i];
+        sl0 += lo[i];
+        shc0 += hi[i] * c[i];
+        sh0 += hi[i];
+        sa0 += hi[i] * km_abs(c[i]);
+        slc1 += lo[i + 1] * c[i + 1];
+        sl1 += lo[i + 1];
+        shc1 += hi[i + 1] * c[i + 1];
+        sh1 += hi[i + 1];
+        sa1 += hi[i + 1] * km_abs(c[i + 1]);
+    }
+    if (i < n) {
+        slc0 += lo[i] * c[i];
+        sl0 += lo[i];
+        shc0 += hi[i] * c[i];
+        sh0 += hi[i];
+        sa0 += hi[i] * km_abs(c[i]);
+    }
+    t->slc = slc0 + slc1;
+    t->sl = sl0 + sl1;
+    t->shc = shc0 + shc1;
+    t->sh = sh0 + sh1;
+    t->shac = sa0 + sa1;
+}
+
+static int km_sums_finite(const struct km_sums *t)
+{
+    return km_finite(t->slc) && km_finite(t->sl) && km_finite(t->shc) &&
+           km_finite(t->sh) && km_finite(t->shac);
+}
+
+/* One end of the interval: the left end (mirror 0) or, as minus the left
+ * end of the mirrored problem, the right end (mirror 1). Its own function
+ * so that the two ends' views never share the stack. */
+static int km_end(enum km_algo algo, const float *c, const float *lo,
+                  const float *hi, const km_idx_t *order, size_t n,
+                  const struct km_sums *t, int mirror, float *y, size_t *k)
+{
+    float tol = KM_ERR_OPS_PER_RULE * (float)n * FLT_EPSILON;
+    struct km_view v = { c, lo, hi, order, 1, 1.0f, n, tol * t->shac,
+                         tol * t->sh };
+    struct km_sums m = *t;
+    /* EKM's starting points: n / 2.4 for the left end, n / 1.7 for the
+     * right end, rounded; the mirror counts from the other end. */
+    size_t k_ekm = (5u * n + 6u) / 12u;
+    int err;
+
+    if (mirror) {
+        v.ord = order + (n - 1);
+        v.step = -1;
+        v.sgn = -1.0f;
+        m.slc = -t->slc;
+        m.shc = -t->shc;
+        k_ekm = n - (10u * n + 8u) / 17u;
+    }
+    err = km_side(&v, algo, &m, k_ekm, y, k);
+    if (mirror) {
+        *y = -*y;
+        *k = n - *k;
+    }
+    return err;
+}
+
+int km_interval(enum km_algo algo, const float *c, const float *lo,
+                const float *hi, const km_idx_t *order, size_t n,
+                struct km_result *out)
+{
+    struct km_sums t;
+    float yl, yr;
+    size_t l, r;
+    int err;
+
+    if (c == NULL || lo == NULL || hi == NULL || order == NULL ||
+        out == NULL || n == 0 || n > KM_MAX_RULES ||
+        (algo != KM_ALGO_KM && algo != KM_ALGO_EKM &&
+         algo != KM_ALGO_EIASC)) {
+        return IT2_E_INVAL;
+    }
+    km_sum(c, lo, hi, n, &t);
+    if (!km_sums_finite(&t)) {
+        return IT2_E_RANGE;
+    }
+    if (!(t.sh > 0.0f)) {
+        return IT2_E_NOFIRE;
+    }
+    err = km_end(algo, c, lo, hi, order, n, &t, 0, &yl, &l);
+    if (err < 0) {
+        return err;
+    }
+    err = km_end(algo, c, lo, hi, order, n, &t, 1, &yr, &r);
+    if (err < 0) {
+        return err;
+    }
+    if (!km_finite(yl) || !km_finite(yr)) {
+        return IT2_E_RANGE;
+    }
+    /* Both ends of a (near) point interval are the same average summed in
+     * two orders; keep y_l <= y_r against the last-ulp difference. */
+    if (yl > yr) {
+        yl = yl + 0.5f * (yr - yl);
+        yr = yl;
+    }
+    out->y_l = yl;
+    out->y_r = yr;
+    out->l = (km_idx_t)l;
+    out->r = (km_idx_t)r;
+    return IT2_OK;
+}

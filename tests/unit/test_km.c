@@ -1,0 +1,471 @@
+/* km_interval: every algorithm against references computed in double from
+ * the same float inputs (brute force over the 2^n vertices of the firing
+ * box, or the exact n + 1 switch scan), never against another algorithm.
+ * Each behaviour runs once per algorithm; the test name starts with it. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "km/km.h"
+#include "support/km_brute.h"
+
+/* docs/km.md: |y - y_ref| <= KM_TOL * max(|y_ref|, max_i |c_i|). */
+#define KM_TOL 1e-5
+
+/* Random cases per randomised test; n is drawn in 1..KM_RANDOM_MAX_N. */
+#define KM_RANDOM_CASES 3000
+#define KM_RANDOM_MAX_N 12
+
+static const enum km_algo km_algos[] = { KM_ALGO_KM, KM_ALGO_EKM,
+                                         KM_ALGO_EIASC };
+
+static struct km_brute_case km_case;
+static struct km_brute_case km_case2;
+
+static enum km_algo km_algo_of(void **state)
+{
+    return *(const enum km_algo *)*state;
+}
+
+static void km_print_case(const struct km_brute_case *k)
+{
+    print_message("case n=%zu:", k->n);
+    for (size_t i = 0; i < k->n; i++) {
+        print_message(" (c=%.9g lo=%.9g hi=%.9g)", (double)k->c[i],
+                      (double)k->lo[i], (double)k->hi[i]);
+    }
+    print_message("\n");
+}
+
+static struct km_result km_solve(enum km_algo algo,
+                                 const struct km_brute_case *k)
+{
+    struct km_result r;
+    int err = km_interval(algo, k->c, k->lo, k->hi, k->order, k->n, &r);
+
+    if (err != IT2_OK) {
+        km_print_case(k);
+    }
+    assert_int_equal(err, IT2_OK);
+    return r;
+}
+
+/* Both ends within KM_TOL of the given reference. */
+static void km_check_ends(const struct km_brute_case *k,
+                          const struct km_result *r, double yl, double yr)
+{
+    double el = km_brute_err((double)r->y_l, yl, k->c, k->n);
+    double er = km_brute_err((double)r->y_r, yr, k->c, k->n);
+
+    if (!(el <= KM_TOL && er <= KM_TOL)) {
+        km_print_case(k);
+        print_message("got [%.9g, %.9g], want [%.17g, %.17g]\n",
+                      (double)r->y_l, (double)r->y_r, yl, yr);
+    }
+    assert_true(el <= KM_TOL);
+    assert_true(er <= KM_TOL);
+}
+
+static void km_check_brute(enum km_algo algo, const struct km_brute_case *k)
+{
+    double yl, yr;
+    struct km_result r = km_solve(algo, k);
+
+    assert_true(km_brute_vertices(k->c, k->lo, k->hi, k->n, &yl, &yr) > 0);
+    km_check_ends(k, &r, yl, yr);
+}
+
+static void km_random(struct km_brute_rng *g, enum km_brute_kind kind)
+{
+    size_t n = 1 + km_brute_below(g, KM_RANDOM_MAX_N);
+    km_brute_random_case(g, n, kind, &km_case);
+}
+
+static void matches_brute_force_on_random_cases(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 1);
+    for (int t = 0; t < KM_RANDOM_CASES; t++) {
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        km_check_brute(km_algo_of(state), &km_case);
+    }
+}
+
+static void switch_points_reproduce_both_ends(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 2);
+    for (int t = 0; t < KM_RANDOM_CASES; t++) {
+        double yl, yr, al, ar;
+        struct km_result r;
+
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        r = km_solve(km_algo_of(state), &km_case);
+        assert_true(r.l <= km_case.n && r.r <= km_case.n);
+        km_brute_vertices(km_case.c, km_case.lo, km_case.hi, km_case.n, &yl,
+                          &yr);
+        al = km_brute_left_at(km_case.c, km_case.lo, km_case.hi,
+                              km_case.order, km_case.n, r.l);
+        ar = km_brute_right_at(km_case.c, km_case.lo, km_case.hi,
+                               km_case.order, km_case.n, r.r);
+        assert_true(km_brute_err(al, yl, km_case.c, km_case.n) <= KM_TOL);
+        assert_true(km_brute_err(ar, yr, km_case.c, km_case.n) <= KM_TOL);
+    }
+}
+
+static void left_end_never_exceeds_right_end(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 3);
+    for (int t = 0; t < KM_RANDOM_CASES; t++) {
+        struct km_result r;
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        r = km_solve(km_algo_of(state), &km_case);
+        assert_true(r.y_l <= r.y_r);
+    }
+}
+
+/* The same rules under a random relabelling give the same interval. */
+static void result_does_not_depend_on_rule_numbering(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 4);
+    for (int t = 0; t < 500; t++) {
+        double yl, yr;
+        struct km_result r;
+        size_t n = 1 + km_brute_below(&g, KM_RANDOM_MAX_N);
+
+        km_brute_random_case(&g, n, KM_BRUTE_MIXED, &km_case);
+        km_brute_vertices(km_case.c, km_case.lo, km_case.hi, n, &yl, &yr);
+        km_case2.n = n;
+        for (size_t i = 0; i < n; i++) {
+            km_case2.c[i] = km_case.c[n - 1 - i];
+            km_case2.lo[i] = km_case.lo[n - 1 - i];
+            km_case2.hi[i] = km_case.hi[n - 1 - i];
+        }
+        km_brute_order(km_case2.c, km_case2.order, n);
+        r = km_solve(km_algo_of(state), &km_case2);
+        km_check_ends(&km_case2, &r, yl, yr);
+    }
+}
+
+static void handles_tied_consequents(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 5);
+    for (int t = 0; t < 1000; t++) {
+        km_random(&g, KM_BRUTE_TIES);
+        km_check_brute(km_algo_of(state), &km_case);
+    }
+}
+
+static void equal_bounds_give_the_weighted_average(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 6);
+    for (int t = 0; t < 1000; t++) {
+        double a = 0.0, b = 0.0;
+        struct km_result r;
+
+        km_random(&g, KM_BRUTE_TYPE1);
+        for (size_t i = 0; i < km_case.n; i++) {
+            a += (double)km_case.hi[i] * (double)km_case.c[i];
+            b += (double)km_case.hi[i];
+        }
+        r = km_solve(km_algo_of(state), &km_case);
+        km_check_ends(&km_case, &r, a / b, a / b);
+    }
+}
+
+/* Rules with hi = 0 change nothing: same interval as without them. */
+static void ignores_rules_that_never_fire(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 7);
+    for (int t = 0; t < 1000; t++) {
+        double yl, yr;
+        struct km_result r;
+        size_t n = 1 + km_brute_below(&g, 8), m = n;
+
+        km_brute_random_case(&g, n, KM_BRUTE_MIXED, &km_case);
+        km_brute_vertices(km_case.c, km_case.lo, km_case.hi, n, &yl, &yr);
+        km_case2 = km_case;
+        while (m < n + 4) {
+            size_t at = km_brute_below(&g, m + 1);
+            memmove(&km_case2.c[at + 1], &km_case2.c[at], (m - at) * 4);
+            memmove(&km_case2.lo[at + 1], &km_case2.lo[at], (m - at) * 4);
+            memmove(&km_case2.hi[at + 1], &km_case2.hi[at], (m - at) * 4);
+            km_case2.c[at] = (float)(100.0 * (km_brute_unit(&g) - 0.5));
+            km_case2.lo[at] = 0.0f;
+            km_case2.hi[at] = 0.0f;
+            m++;
+        }
+        km_case2.n = m;
+        km_brute_order(km_case2.c, km_case2.order, m);
+        r = km_solve(km_algo_of(state), &km_case2);
+        km_check_ends(&km_case2, &r, yl, yr);
+    }
+}
+
+static void keeps_precision_with_tiny_firings(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 8);
+    for (int t = 0; t < 1000; t++) {
+        km_random(&g, KM_BRUTE_TINY);
+        km_check_brute(km_algo_of(state), &km_case);
+    }
+}
+
+static void handles_every_lower_firing_zero(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 9);
+    for (int t = 0; t < 1000; t++) {
+        km_random(&g, KM_BRUTE_LO_ZERO);
+        km_check_brute(km_algo_of(state), &km_case);
+    }
+}
+
+/* Rules with tiny firings at low c and big upper firings above them: the
+ * left end lives on the tiny ones, so walking there removes almost all of
+ * the denominator. */
+static void keeps_precision_when_the_denominator_collapses(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 10);
+    for (int t = 0; t < 200; t++) {
+        size_t n = 4 + km_brute_below(&g, 9), low = 1 + km_brute_below(&g, 3);
+        km_case.n = n;
+        for (size_t i = 0; i < n; i++) {
+            double u = km_brute_unit(&g);
+            if (i < low) {
+                km_case.c[i] = (float)(-1.0 - u);
+                km_case.hi[i] = (float)(1e-7 * (1.0 + u));
+                km_case.lo[i] = km_case.hi[i] * 0.25f;
+            } else if (i + low >= n) {
+                km_case.c[i] = (float)(1.0 + u);
+                km_case.hi[i] = (float)(1e-7 * (1.0 + u));
+                km_case.lo[i] = km_case.hi[i] * 0.25f;
+            } else {
+                km_case.c[i] = (float)(u - 0.5);
+                km_case.hi[i] = (float)(0.5 + u);
+                km_case.lo[i] = 0.0f;
+            }
+        }
+        km_brute_order(km_case.c, km_case.order, n);
+        km_check_brute(km_algo_of(state), &km_case);
+    }
+}
+
+static void equal_consequents_give_that_consequent(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 11);
+    for (int t = 0; t < 500; t++) {
+        float c0 = (float)(200.0 * km_brute_unit(&g) - 100.0);
+        struct km_result r;
+
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        for (size_t i = 0; i < km_case.n; i++) {
+            km_case.c[i] = c0;
+        }
+        km_brute_order(km_case.c, km_case.order, km_case.n);
+        r = km_solve(km_algo_of(state), &km_case);
+        km_check_ends(&km_case, &r, (double)c0, (double)c0);
+    }
+}
+
+static void single_rule_gives_its_consequent(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 12);
+    for (int t = 0; t < 500; t++) {
+        struct km_result r;
+        km_brute_random_case(&g, 1, (enum km_brute_kind)(t % 5), &km_case);
+        r = km_solve(km_algo_of(state), &km_case);
+        km_check_ends(&km_case, &r, (double)km_case.c[0],
+                      (double)km_case.c[0]);
+        assert_true(r.l <= 1 && r.r <= 1);
+    }
+}
+
+static void km_check_scan(enum km_algo algo, size_t n, uint64_t seed,
+                          int cases)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, seed);
+    for (int t = 0; t < cases; t++) {
+        double yl, yr;
+        struct km_result r;
+
+        km_brute_random_case(&g, n, (enum km_brute_kind)(t % 5), &km_case);
+        r = km_solve(algo, &km_case);
+        assert_true(km_brute_scan(km_case.c, km_case.lo, km_case.hi, n, &yl,
+                                  &yr) > 0);
+        km_check_ends(&km_case, &r, yl, yr);
+    }
+}
+
+static void matches_the_switch_scan_at_81_rules(void **state)
+{
+    km_check_scan(km_algo_of(state), 81, 13, 300);
+}
+
+static void matches_the_switch_scan_at_max_rules(void **state)
+{
+    km_check_scan(km_algo_of(state), KM_MAX_RULES, 14, 10);
+}
+
+/* The caller's use: consequents drift, the order is kept and re-sorted. */
+static void matches_brute_force_on_an_order_kept_between_calls(void **state)
+{
+    struct km_brute_rng g;
+    km_idx_t order[KM_RANDOM_MAX_N];
+    size_t n = KM_RANDOM_MAX_N;
+
+    km_brute_seed(&g, 15);
+    km_brute_random_case(&g, n, KM_BRUTE_MIXED, &km_case);
+    km_order_init(order, n);
+    for (int t = 0; t < 500; t++) {
+        for (size_t i = 0; i < n; i++) {
+            km_case.c[i] += (float)(0.2 * (km_brute_unit(&g) - 0.5));
+        }
+        km_sort(km_case.c, order, n);
+        memcpy(km_case.order, order, sizeof order);
+        km_check_brute(km_algo_of(state), &km_case);
+    }
+}
+
+static void returns_nofire_when_no_upper_firing_is_positive(void **state)
+{
+    struct km_brute_rng g;
+
+    km_brute_seed(&g, 16);
+    for (size_t n = 1; n <= 20; n++) {
+        struct km_result r;
+        km_brute_random_case(&g, n, KM_BRUTE_MIXED, &km_case);
+        memset(km_case.lo, 0, sizeof km_case.lo);
+        memset(km_case.hi, 0, sizeof km_case.hi);
+        assert_int_equal(km_interval(km_algo_of(state), km_case.c, km_case.lo,
+                                     km_case.hi, km_case.order, n, &r),
+                         IT2_E_NOFIRE);
+    }
+}
+
+static void rejects_a_rule_count_out_of_range(void **state)
+{
+    struct km_result r;
+
+    km_brute_random_case(&(struct km_brute_rng){ 17 }, 4, KM_BRUTE_MIXED,
+                         &km_case);
+    assert_int_equal(km_interval(km_algo_of(state), km_case.c, km_case.lo,
+                                 km_case.hi, km_case.order, 0, &r),
+                     IT2_E_INVAL);
+    assert_int_equal(km_interval(km_algo_of(state), km_case.c, km_case.lo,
+                                 km_case.hi, km_case.order, KM_MAX_RULES + 1,
+                                 &r),
+                     IT2_E_INVAL);
+}
+
+static void leaves_the_result_untouched_on_error(void **state)
+{
+    struct km_result r = { 1.5f, 2.5f, 3, 4 };
+
+    km_brute_random_case(&(struct km_brute_rng){ 18 }, 4, KM_BRUTE_MIXED,
+                         &km_case);
+    memset(km_case.hi, 0, sizeof km_case.hi);
+    memset(km_case.lo, 0, sizeof km_case.lo);
+    assert_int_not_equal(km_interval(km_algo_of(state), km_case.c,
+                                     km_case.lo, km_case.hi, km_case.order,
+                                     4, &r),
+                         IT2_OK);
+    assert_true(r.y_l == 1.5f && r.y_r == 2.5f && r.l == 3 && r.r == 4);
+}
+
+static void reports_range_when_the_sums_overflow(void **state)
+{
+    struct km_result r;
+    float c[2] = { 3e38f, 3e38f }, lo[2] = { 1.0f, 1.0f },
+          hi[2] = { 1.0f, 1.0f };
+    km_idx_t order[2] = { 0, 1 };
+
+    assert_int_equal(km_interval(km_algo_of(state), c, lo, hi, order, 2, &r),
+                     IT2_E_RANGE);
+}
+
+static void reports_range_for_a_nan_input(void **state)
+{
+    struct km_result r;
+    float c[2] = { 1.0f, 2.0f }, lo[2] = { NAN, 0.5f },
+          hi[2] = { 1.0f, 1.0f };
+    km_idx_t order[2] = { 0, 1 };
+
+    assert_int_equal(km_interval(km_algo_of(state), c, lo, hi, order, 2, &r),
+                     IT2_E_RANGE);
+}
+
+static void rejects_an_unknown_algorithm(void **state)
+{
+    struct km_result r;
+
+    (void)state;
+    km_brute_random_case(&(struct km_brute_rng){ 19 }, 4, KM_BRUTE_MIXED,
+                         &km_case);
+    assert_int_equal(km_interval((enum km_algo)3, km_case.c, km_case.lo,
+                                 km_case.hi, km_case.order, 4, &r),
+                     IT2_E_INVAL);
+}
+
+#define KM_TEST_ONE(prefix, i, fn) \
+    { prefix #fn, fn, NULL, NULL, (void *)&km_algos[i] }
+#define KM_TEST(fn)                                                   \
+    KM_TEST_ONE("km_", 0, fn), KM_TEST_ONE("ekm_", 1, fn),             \
+        KM_TEST_ONE("eiasc_", 2, fn)
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        KM_TEST(matches_brute_force_on_random_cases),
+        KM_TEST(switch_points_reproduce_both_ends),
+        KM_TEST(left_end_never_exceeds_right_end),
+        KM_TEST(result_does_not_depend_on_rule_numbering),
+        KM_TEST(handles_tied_consequents),
+        KM_TEST(equal_bounds_give_the_weighted_average),
+        KM_TEST(ignores_rules_that_never_fire),
+        KM_TEST(keeps_precision_with_tiny_firings),
+        KM_TEST(handles_every_lower_firing_zero),
+        KM_TEST(keeps_precision_when_the_denominator_collapses),
+        KM_TEST(equal_consequents_give_that_consequent),
+        KM_TEST(single_rule_gives_its_consequent),
+        KM_TEST(matches_the_switch_scan_at_81_rules),
+        KM_TEST(matches_the_switch_scan_at_max_rules),
+        KM_TEST(matches_brute_force_on_an_order_kept_between_calls),
+        KM_TEST(returns_nofire_when_no_upper_firing_is_positive),
+        KM_TEST(rejects_a_rule_count_out_of_range),
+        KM_TEST(leaves_the_result_untouched_on_error),
+        KM_TEST(reports_range_when_the_sums_overflow),
+        KM_TEST(reports_range_for_a_nan_input),
+        cmocka_unit_test(rejects_an_unknown_algorithm),
+    };
+
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
