@@ -1,0 +1,215 @@
+/* The board layer in QEMU: what the startup code leaves behind, the
+ * emulated flash's NOR rules, parameter storage through the firmware's
+ * own save/load, the clock, and the stack measurement. */
+#include <string.h>
+
+#include "app/it2_app.h"
+#include "app/it2_models.h"
+#include "board.h"
+#include "hal.h"
+#include "it2_err.h"
+#include "mcu_harness.h"
+#include "mcu_params.h"
+#include "mcu_stack.h"
+#include "net/it2fnn.h"
+#include "params/it2_blob.h"
+
+int main(void);
+
+#define CPACR (*(volatile uint32_t *)0xE000ED88u)
+
+static const char *fail_msg;
+static uint32_t fail_a, fail_b;
+
+/* Record the first failed check of a test; the test goes on. */
+#define CHECK(cond, a, b)                                                  \
+    do {                                                                   \
+        if (!(cond) && !fail_msg) {                                        \
+            fail_msg = #cond;                                              \
+            fail_a = (uint32_t)(a);                                        \
+            fail_b = (uint32_t)(b);                                        \
+        }                                                                  \
+    } while (0)
+
+static volatile uint32_t data_word = 0x600DF00Du;
+static volatile uint32_t bss_words[64];
+
+static void test_startup_copies_data_zeroes_bss_and_enables_the_fpu(void)
+{
+    uint32_t nonzero = 0;
+    for (size_t i = 0; i < 64; i++) {
+        nonzero += bss_words[i] != 0u;
+    }
+    CHECK(data_word == 0x600DF00Du, data_word, 0x600DF00Du);
+    CHECK(nonzero == 0u, nonzero, 0);
+    CHECK((CPACR & (0xFu << 20)) == (0xFu << 20), CPACR, 0xFu << 20);
+}
+
+static void test_flash_erase_sets_every_word_of_the_slot_to_ones(void)
+{
+    CHECK(board_flash_erase(1) == IT2_OK, 0, 0);
+    const uint32_t *w = board_flash_slot(1);
+    size_t bad = 0;
+    for (size_t i = 0; i < board_flash_slot_size() / 4u; i++) {
+        bad += w[i] != BOARD_FLASH_ERASED;
+    }
+    CHECK(bad == 0u, bad, 0);
+    CHECK(board_flash_slot_size() == 16384u, board_flash_slot_size(), 16384u);
+}
+
+static void test_flash_programming_only_clears_bits(void)
+{
+    uint32_t a = 0x12345678u, b = 0x12340000u, c = 0x00000001u;
+    CHECK(board_flash_erase(0) == IT2_OK, 0, 0);
+    CHECK(board_flash_program(0, 5, &a, 1) == IT2_OK, 0, 0);
+    CHECK(board_flash_slot(0)[5] == a, board_flash_slot(0)[5], a);
+    /* Clearing more bits of a programmed word works ... */
+    CHECK(board_flash_program(0, 5, &b, 1) == IT2_OK, 0, 0);
+    CHECK(board_flash_slot(0)[5] == b, board_flash_slot(0)[5], b);
+    /* ... setting one back does not: the cell keeps old AND new. */
+    CHECK(board_flash_program(0, 5, &c, 1) == IT2_E_IO, 0, 0);
+    CHECK(board_flash_slot(0)[5] == (b & c), board_flash_slot(0)[5], b & c);
+    CHECK(board_flash_slot(0)[4] == BOARD_FLASH_ERASED, board_flash_slot(0)[4], 0);
+    CHECK(board_flash_slot(0)[6] == BOARD_FLASH_ERASED, board_flash_slot(0)[6], 0);
+}
+
+static void test_flash_refuses_a_write_past_the_slot(void)
+{
+    uint32_t w[2] = { 0, 0 };
+    size_t n = board_flash_slot_size() / 4u;
+    CHECK(board_flash_program(0, n - 1, w, 2) == IT2_E_INVAL, 0, 0);
+    CHECK(board_flash_program(2, 0, w, 1) == IT2_E_INVAL, 0, 0);
+    CHECK(board_flash_erase(2) == IT2_E_INVAL, 0, 0);
+}
+
+static struct it2_app app;
+static uint8_t blob[IT2_BLOB_SIZE(sizeof(struct it2fnn_params))];
+static struct it2fnn_params saved;
+
+static void make_app(uint32_t seed)
+{
+    struct it2_model model;
+    struct it2_agent agent;
+    struct it2_agent_cfg acfg;
+    struct it2_app_cfg cfg;
+    it2_models_create("it2fnn-q", seed, &model);
+    it2_agent_cfg_default(&acfg);
+    it2_agent_init(&agent, &model, &acfg, seed);
+    it2_app_cfg_default(&cfg);
+    it2_app_init(&app, &agent, &cfg);
+}
+
+static void test_parameters_saved_to_flash_load_back_bit_for_bit(void)
+{
+    board_flash_erase(0);
+    board_flash_erase(1);
+    make_app(3u);
+    memcpy(&saved, app.agent.model.params, sizeof saved);
+    CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    make_app(4u); /* other weights */
+    CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) != 0, 0, 0);
+    int err = it2_app_load(&app, blob, sizeof blob);
+    CHECK(err == IT2_OK, err, 0);
+    CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
+}
+
+static void test_a_damaged_newest_copy_loads_the_one_before(void)
+{
+    uint32_t seq = 0, zero = 0;
+    make_app(5u);
+    memcpy(&saved, app.agent.model.params, sizeof saved);
+    CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    make_app(6u);
+    CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    int newest = mcu_params_newest(&seq);
+    /* Clearing bits is what a failing cell does; the CRC must see it. */
+    board_flash_program((unsigned)newest, 40, &zero, 1);
+    make_app(7u);
+    int err = it2_app_load(&app, blob, sizeof blob);
+    CHECK(err == IT2_OK, err, 0);
+    CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
+    CHECK(mcu_params_newest(&seq) != newest, newest, 0);
+}
+
+static void test_clock_runs_forward_at_its_rate_across_many_ticks(void)
+{
+    uint64_t t0 = board_clock_ticks(), prev = t0, now = t0;
+    uint32_t backwards = 0, hz = board_clock_hz();
+    while (now - t0 < (uint64_t)hz / 100u) { /* 10 ms: ten SysTick periods */
+        now = board_clock_ticks();
+        backwards += now < prev;
+        prev = now;
+    }
+    CHECK(backwards == 0u, backwards, 0);
+    CHECK(hz == 25000000u, hz, 25000000u);
+    uint64_t u0 = hal_time_us();
+    while (hal_time_us() - u0 < 3000u) {
+    }
+    uint64_t du = hal_time_us() - u0;
+    CHECK(du >= 3000u && du < 5000u, du, 3000);
+}
+
+/* A frame of known size, touched to its deepest word. */
+static __attribute__((noinline)) uint32_t deep(volatile uint8_t *sink)
+{
+    volatile uint8_t buf[1536];
+    for (size_t i = 0; i < sizeof buf; i++) {
+        buf[i] = (uint8_t)i;
+    }
+    *sink = buf[7];
+    return buf[1535];
+}
+
+static void test_stack_painting_sees_a_deep_frame(void)
+{
+    volatile uint8_t sink;
+    size_t before = mcu_stack_used();
+    deep(&sink);
+    size_t after = mcu_stack_used();
+    CHECK(after >= before && after >= 1536u, after, before);
+    CHECK(after < mcu_stack_size(), after, mcu_stack_size());
+}
+
+struct board_case {
+    const char *name;
+    void (*run)(void);
+};
+
+static const struct board_case cases[] = {
+    { "startup_copies_data_zeroes_bss_and_enables_the_fpu",
+      test_startup_copies_data_zeroes_bss_and_enables_the_fpu },
+    { "flash_erase_sets_every_word_of_the_slot_to_ones",
+      test_flash_erase_sets_every_word_of_the_slot_to_ones },
+    { "flash_programming_only_clears_bits", test_flash_programming_only_clears_bits },
+    { "flash_refuses_a_write_past_the_slot", test_flash_refuses_a_write_past_the_slot },
+    { "parameters_saved_to_flash_load_back_bit_for_bit",
+      test_parameters_saved_to_flash_load_back_bit_for_bit },
+    { "a_damaged_newest_copy_loads_the_one_before",
+      test_a_damaged_newest_copy_loads_the_one_before },
+    { "clock_runs_forward_at_its_rate_across_many_ticks",
+      test_clock_runs_forward_at_its_rate_across_many_ticks },
+    { "stack_painting_sees_a_deep_frame", test_stack_painting_sees_a_deep_frame },
+};
+
+int main(void)
+{
+    board_init();
+    harness_begin(sizeof cases / sizeof cases[0]);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        fail_msg = NULL;
+        harness_start(cases[i].name);
+        cases[i].run();
+        if (fail_msg) {
+            harness_put("  check failed: ");
+            harness_put(fail_msg);
+            harness_put(" (");
+            harness_put_hex(fail_a);
+            harness_put(", ");
+            harness_put_hex(fail_b);
+            harness_put(")");
+            harness_eol();
+        }
+        harness_result(cases[i].name, fail_msg == NULL);
+    }
+    harness_end();
+}

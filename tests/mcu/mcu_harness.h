@@ -1,0 +1,30 @@
+/* CMocka-like reporting for test images run in QEMU: the lines
+ * tools/run-tests counts, written through semihosting; the exit status
+ * is the number of failed tests. No printf: numbers are formatted here. */
+#ifndef MCU_HARNESS_H
+#define MCU_HARNESS_H
+
+#include <stdint.h>
+
+/* "[==========] Running n test(s)." */
+void harness_begin(unsigned n);
+
+/* "[ RUN      ] name", then after the test "[       OK ] name" or
+ * "[  FAILED  ] name". */
+void harness_start(const char *name);
+void harness_result(const char *name, int ok);
+
+/* Any line of text (a failure's details); a newline is added. */
+void harness_line(const char *s);
+
+/* Text pieces of one line, then harness_eol. */
+void harness_put(const char *s);
+void harness_put_u32(uint32_t v);
+void harness_put_i32(int32_t v);
+void harness_put_hex(uint32_t v);
+void harness_eol(void);
+
+/* The summary lines, then exit with the number of failures. */
+void harness_end(void) __attribute__((noreturn));
+
+#endif /* MCU_HARNESS_H */
