@@ -58,7 +58,7 @@ static void initial_sets(struct fnn_set *s, int goal)
     }
 }
 #else
-#error "FNN_SETS must be 3 or at least 2"
+#error "FNN_SETS must be at least 2"
 #endif
 
 void fnn_init(struct fnn *net, struct it2_rng *rng)

@@ -73,6 +73,8 @@ void it2fnn_init(struct it2fnn *net, struct it2_rng *rng)
     }
     net->rates = (struct it2_rates)IT2_RATES_DEFAULT;
     net->km_algo = KM_ALGO_EIASC;
+    for (size_t m = 0; m < N_GRADES; m++)
+        net->grade_lo[m] = net->grade_hi[m] = 0.0f;
     for (size_t r = 0; r < IT2_RULES; r++)
         net->fire_lo[r] = net->fire_hi[r] = 0.0f;
     net->refused = 0;
