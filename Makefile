@@ -73,11 +73,15 @@ test: deps ## build and run every test; ends with "N passed, N failed"
 	@$(MAKE) --no-print-directory test-build
 	@tools/run-tests $(TESTS)
 
-.PHONY: test-build
-test-build: $(FW_LIB) $(FAKE_LIB) $(TESTS)
-
 clean: ## remove build/
 	rm -rf $(BUILD)
 
+# Fragments append to TESTS, so the list is complete only after them.
 -include $(sort $(wildcard mk/*.mk))
+
+.PHONY: test-build
+test-build: $(FW_LIB) $(FAKE_LIB) $(TESTS)
+
+# Keep test objects: they are intermediates of the pattern rule above.
+.SECONDARY:
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

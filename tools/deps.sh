@@ -7,7 +7,7 @@ set -euo pipefail
 declare -A GROUP=(
   [test]="build-essential libcmocka-dev libbox2d-dev nlohmann-json3-dev libglib2.0-dev pkg-config python3-venv iproute2"
   [sim]="libbox2d-dev nlohmann-json3-dev libglib2.0-dev pkg-config"
-  [spy]="default-jre-headless xvfb imagemagick"
+  [spy]="default-jre-headless default-jdk-headless xvfb imagemagick"
   [mcu]="gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
   [figures]="python3-venv"
 )

@@ -31,26 +31,17 @@ int it2_models_create(const char *name, uint32_t seed, struct it2_model *model)
     if (!strcmp(name, "it2fnn-q")) {
         it2fnn_init(&it2fnn_store, &rng);
         it2fnn_model(&it2fnn_store, model);
-        model->params = &it2fnn_store.p;
-        model->params_size = sizeof it2fnn_store.p;
-        model->kind = IT2_BLOB_IT2FNN;
         return IT2_OK;
     }
 #if IT2_WITH_BASELINES
     if (!strcmp(name, "fnn-q")) {
         fnn_init(&fnn_store, &rng);
         fnn_model(&fnn_store, model);
-        model->params = &fnn_store.p;
-        model->params_size = sizeof fnn_store.p;
-        model->kind = IT2_BLOB_FNN;
         return IT2_OK;
     }
     if (!strcmp(name, "bp-q")) {
         mlp_init(&mlp_store, &rng);
         mlp_model(&mlp_store, model);
-        model->params = &mlp_store.p;
-        model->params_size = sizeof mlp_store.p;
-        model->kind = IT2_BLOB_MLP;
         return IT2_OK;
     }
 #endif
