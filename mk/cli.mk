@@ -1,0 +1,28 @@
+# Host command line build/host/it2nav: hal/host/cli/*.c (main.c dispatches
+# to one cmd_<name>.c per command, see cli.h) linked with the firmware
+# library. Host code: C11, stdio and malloc allowed.
+#
+# Other fragments may append CLI_CFLAGS += ... (include paths) and
+# CLI_LDLIBS += ... (libraries, e.g. LCM): both are read when the recipes
+# run, so the order of the fragments does not matter. To build something
+# first (generated headers), add `$(CLI_OBJS): | <target>` after this file.
+
+CLI_SRCS := $(sort $(wildcard hal/host/cli/*.c))
+CLI_OBJS := $(CLI_SRCS:%.c=$(HOST)/obj/%.o)
+CLI_CFLAGS += -std=c11 -O2 -g -Wall -Wextra -Werror -ffp-contract=off $(FW_INC)
+
+# A static pattern rule: it wins over any broader hal/host pattern rule.
+$(CLI_OBJS): $(HOST)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CLI_CFLAGS) -MMD -MP -c $< -o $@
+
+$(HOST)/it2nav: $(CLI_OBJS) $(FW_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CLI_OBJS) $(FW_LIB) $(CLI_LDLIBS) -lm -o $@
+
+.PHONY: cli
+cli: $(HOST)/it2nav ## build the host command line build/host/it2nav
+
+# The CLI tests run the binary; test-build makes sure it is there.
+TESTS += tests/cli/test_km_cli.py
+test-build: $(HOST)/it2nav
