@@ -318,10 +318,39 @@ static int km_side(const struct km_view *v, enum km_algo algo,
     return err;
 }
 
-/* Two interleaved partial sums halve the add latency chain of this pass,
- * the one part of every call that touches all n rules. */
-static void km_sum(const float *c, const float *lo, const float *hi,
-                   size_t n, struct km_sums *t)
+/* EIASC needs only the all-lo vertex and the NOFIRE test. Two interleaved
+ * partial sums halve the add latency chain of this pass, the one part of
+ * every call that touches all n rules. */
+static void km_sum_lo(const float *c, const float *lo, const float *hi,
+                      size_t n, struct km_sums *t)
+{
+    float slc0 = 0.0f, sl0 = 0.0f, sh0 = 0.0f;
+    float slc1 = 0.0f, sl1 = 0.0f, sh1 = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        slc0 += lo[i] * c[i];
+        sl0 += lo[i];
+        sh0 += hi[i];
+        slc1 += lo[i + 1] * c[i + 1];
+        sl1 += lo[i + 1];
+        sh1 += hi[i + 1];
+    }
+    if (i < n) {
+        slc0 += lo[i] * c[i];
+        sl0 += lo[i];
+        sh0 += hi[i];
+    }
+    t->slc = slc0 + slc1;
+    t->sl = sl0 + sl1;
+    t->sh = sh0 + sh1;
+    t->shc = 0.0f;
+    t->shac = 0.0f;
+}
+
+/* KM and EKM also start from the midpoint and bound their rounding. */
+static void km_sum_all(const float *c, const float *lo, const float *hi,
+                       size_t n, struct km_sums *t)
 {
     float slc0 = 0.0f, sl0 = 0.0f, shc0 = 0.0f, sh0 = 0.0f, sa0 = 0.0f;
     float slc1 = 0.0f, sl1 = 0.0f, shc1 = 0.0f, sh1 = 0.0f, sa1 = 0.0f;
@@ -406,7 +435,13 @@ int km_interval(enum km_algo algo, const float *c, const float *lo,
          algo != KM_ALGO_EIASC)) {
         return IT2_E_INVAL;
     }
-    km_sum(c, lo, hi, n, &t);
+    /* A NaN or infinity anywhere reaches a sum (0 * inf is NaN); an
+     * overflow in the walks reaches y, checked below. */
+    if (algo == KM_ALGO_EIASC) {
+        km_sum_lo(c, lo, hi, n, &t);
+    } else {
+        km_sum_all(c, lo, hi, n, &t);
+    }
     if (!km_sums_finite(&t)) {
         return IT2_E_RANGE;
     }

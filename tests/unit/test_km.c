@@ -9,6 +9,8 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "km/km.h"
@@ -17,7 +19,9 @@
 /* docs/km.md: |y - y_ref| <= KM_TOL * max(|y_ref|, max_i |c_i|). */
 #define KM_TOL 1e-5
 
-/* Random cases per randomised test; n is drawn in 1..KM_RANDOM_MAX_N. */
+/* Random cases per randomised test (KM_TEST_CASES in the environment
+ * overrides the count of the brute-force test); n is drawn in
+ * 1..KM_RANDOM_MAX_N. */
 #define KM_RANDOM_CASES 3000
 #define KM_RANDOM_MAX_N 12
 
@@ -71,13 +75,17 @@ static void km_check_ends(const struct km_brute_case *k,
     assert_true(er <= KM_TOL);
 }
 
-static void km_check_brute(enum km_algo algo, const struct km_brute_case *k)
+/* Returns the larger relative error of the two ends. */
+static double km_check_brute(enum km_algo algo, const struct km_brute_case *k)
 {
-    double yl, yr;
+    double yl, yr, el, er;
     struct km_result r = km_solve(algo, k);
 
     assert_true(km_brute_vertices(k->c, k->lo, k->hi, k->n, &yl, &yr) > 0);
     km_check_ends(k, &r, yl, yr);
+    el = km_brute_err((double)r.y_l, yl, k->c, k->n);
+    er = km_brute_err((double)r.y_r, yr, k->c, k->n);
+    return el > er ? el : er;
 }
 
 static void km_random(struct km_brute_rng *g, enum km_brute_kind kind)
@@ -89,12 +97,18 @@ static void km_random(struct km_brute_rng *g, enum km_brute_kind kind)
 static void matches_brute_force_on_random_cases(void **state)
 {
     struct km_brute_rng g;
+    const char *env = getenv("KM_TEST_CASES");
+    long cases = env ? atol(env) : KM_RANDOM_CASES;
+    double worst = 0.0;
 
     km_brute_seed(&g, 1);
-    for (int t = 0; t < KM_RANDOM_CASES; t++) {
+    for (long t = 0; t < cases; t++) {
+        double e;
         km_random(&g, (enum km_brute_kind)(t % 5));
-        km_check_brute(km_algo_of(state), &km_case);
+        e = km_check_brute(km_algo_of(state), &km_case);
+        worst = e > worst ? e : worst;
     }
+    printf("worst relative error %.3g over %ld cases\n", worst, cases);
 }
 
 static void switch_points_reproduce_both_ends(void **state)
@@ -311,10 +325,11 @@ static void km_check_scan(enum km_algo algo, size_t n, uint64_t seed,
                           int cases)
 {
     struct km_brute_rng g;
+    double worst = 0.0;
 
     km_brute_seed(&g, seed);
     for (int t = 0; t < cases; t++) {
-        double yl, yr;
+        double yl, yr, el, er;
         struct km_result r;
 
         km_brute_random_case(&g, n, (enum km_brute_kind)(t % 5), &km_case);
@@ -322,7 +337,13 @@ static void km_check_scan(enum km_algo algo, size_t n, uint64_t seed,
         assert_true(km_brute_scan(km_case.c, km_case.lo, km_case.hi, n, &yl,
                                   &yr) > 0);
         km_check_ends(&km_case, &r, yl, yr);
+        el = km_brute_err((double)r.y_l, yl, km_case.c, n);
+        er = km_brute_err((double)r.y_r, yr, km_case.c, n);
+        worst = el > worst ? el : worst;
+        worst = er > worst ? er : worst;
     }
+    printf("worst relative error %.3g over %d cases of %zu rules\n", worst,
+           cases, n);
 }
 
 static void matches_the_switch_scan_at_81_rules(void **state)
