@@ -3,9 +3,11 @@
 # library. Host code: C11, stdio and malloc allowed.
 #
 # Other fragments may append CLI_CFLAGS += ... (include paths) and
-# CLI_LDLIBS += ... (libraries, e.g. LCM): both are read when the recipes
-# run, so the order of the fragments does not matter. To build something
-# first (generated headers), add `$(CLI_OBJS): | <target>` after this file.
+# CLI_LDLIBS += ... (objects and libraries, e.g. the host HAL and LCM;
+# linked after the CLI objects and before the firmware library, so they may
+# use firmware code): both are read when the recipes run, so the order of
+# the fragments does not matter. To build something first (generated
+# headers), add `$(CLI_OBJS): | <target>` after this file.
 
 CLI_SRCS := $(sort $(wildcard hal/host/cli/*.c))
 CLI_OBJS := $(CLI_SRCS:%.c=$(HOST)/obj/%.o)
@@ -18,7 +20,7 @@ $(CLI_OBJS): $(HOST)/obj/%.o: %.c
 
 $(HOST)/it2nav: $(CLI_OBJS) $(FW_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CLI_OBJS) $(FW_LIB) $(CLI_LDLIBS) -lm -o $@
+	$(CC) $(CLI_OBJS) $(CLI_LDLIBS) $(FW_LIB) -lm -o $@
 
 .PHONY: cli
 cli: $(HOST)/it2nav ## build the host command line build/host/it2nav
