@@ -10,7 +10,9 @@
 /* X(name, synopsis, summary) for every command. */
 #define CLI_COMMANDS(X)                                                     \
     X(km, "[--algo km|ekm|eiasc]",                                          \
-      "interval centroid y_l y_r of each case read from standard input")
+      "interval centroid y_l y_r of each case read from standard input") \
+    X(run, "[--lcm URL] [--algo it2fnn-q|fnn-q|bp-q] [--seed N] ...",      \
+      "the controller: the firmware's control loop over LCM")
 
 #define CLI_DECLARE(name, synopsis, summary) \
     int cmd_##name(int argc, char **argv);

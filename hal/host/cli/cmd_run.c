@@ -1,0 +1,164 @@
+/* `it2nav run`: the controller on the host. The firmware's control loop,
+ * bound to the simulator over LCM by hal/host. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app/it2_app.h"
+#include "app/it2_models.h"
+#include "hal.h"
+#include "hal_host.h"
+#include "it2_err.h"
+
+struct run_opts {
+    const char *lcm_url;
+    const char *algo;
+    const char *params_in;
+    const char *params_out;
+    unsigned long seed;
+    double greedy_prob;
+    double timeout_s;
+    int sarsa;
+    int learn;
+};
+
+static void run_usage(FILE *to)
+{
+    fprintf(to,
+        "usage: it2nav run [--lcm URL] [--algo it2fnn-q|fnn-q|bp-q] [--seed N]\n"
+        "                  [--sarsa] [--no-learn] [--epsilon P] [--timeout S]\n"
+        "                  [--params-in FILE] [--params-out FILE]\n"
+        "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
+        "  --timeout S   seconds without a frame before the simulator counts as lost (5)\n");
+}
+
+static int parse_number(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || !(v >= lo && v <= hi)) {
+        fprintf(stderr, "error: it2nav run: %s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int run_parse(int argc, char **argv, struct run_opts *o)
+{
+    double seed = 1.0;
+    *o = (struct run_opts){ NULL, "it2fnn-q", NULL, NULL, 1, 0.85, 5.0, 0, 1 };
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int takes = 1, bad = 0;
+        if (!strcmp(a, "--sarsa")) {
+            o->sarsa = 1, takes = 0;
+        } else if (!strcmp(a, "--no-learn")) {
+            o->learn = 0, takes = 0;
+        } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            run_usage(stdout);
+            exit(0);
+        } else if (!v) {
+            bad = 1;
+        } else if (!strcmp(a, "--lcm")) {
+            o->lcm_url = v;
+        } else if (!strcmp(a, "--algo")) {
+            o->algo = v;
+        } else if (!strcmp(a, "--params-in")) {
+            o->params_in = v;
+        } else if (!strcmp(a, "--params-out")) {
+            o->params_out = v;
+        } else if (!strcmp(a, "--seed")) {
+            bad = parse_number(a, v, 0.0, 4294967295.0, &seed);
+        } else if (!strcmp(a, "--epsilon")) {
+            bad = parse_number(a, v, 0.0, 1.0, &o->greedy_prob);
+        } else if (!strcmp(a, "--timeout")) {
+            bad = parse_number(a, v, 0.001, 86400.0, &o->timeout_s);
+        } else {
+            bad = 1;
+        }
+        if (bad) {
+            fprintf(stderr, "error: it2nav run: bad or incomplete option '%s'\n", a);
+            run_usage(stderr);
+            return -1;
+        }
+        i += takes;
+    }
+    o->seed = (unsigned long)seed;
+    return 0;
+}
+
+static int run_setup(const struct run_opts *o, struct it2_app *app)
+{
+    struct it2_model model;
+    if (it2_models_create(o->algo, (uint32_t)o->seed, &model) < 0) {
+        fprintf(stderr, "error: it2nav run: --algo: unknown algorithm '%s'\n", o->algo);
+        return -1;
+    }
+    struct it2_agent_cfg acfg;
+    it2_agent_cfg_default(&acfg);
+    acfg.greedy_prob = (float)o->greedy_prob;
+    acfg.sarsa = (uint8_t)o->sarsa;
+    struct it2_agent agent;
+    /* The exploration stream must not repeat the weight-init stream. */
+    it2_agent_init(&agent, &model, &acfg, (uint32_t)o->seed ^ 0xa5a5a5a5u);
+    struct it2_app_cfg cfg;
+    it2_app_cfg_default(&cfg);
+    cfg.learn = (uint8_t)o->learn;
+    cfg.frame_timeout_ms = (uint32_t)(o->timeout_s * 1000.0);
+    it2_app_init(app, &agent, &cfg);
+    return 0;
+}
+
+static uint8_t run_blob[IT2_MODELS_MAX_BLOB];
+
+static int run_params(struct it2_app *app, const char *path, int save)
+{
+    struct hal_host_cfg hc = { NULL, path, "it2nav" };
+    hal_host_configure(&hc);
+    int err = save ? it2_app_save(app, run_blob, sizeof run_blob)
+                   : it2_app_load(app, run_blob, sizeof run_blob);
+    if (err < 0) {
+        fprintf(stderr, "error: it2nav run: %s: cannot %s parameters (%s)\n", path,
+                save ? "save" : "load", it2_strerror(err));
+    }
+    return err;
+}
+
+int cmd_run(int argc, char **argv)
+{
+    struct run_opts o;
+    static struct it2_app app;
+    if (run_parse(argc, argv, &o) < 0) {
+        return 2;
+    }
+    if (run_setup(&o, &app) < 0) {
+        return 2;
+    }
+    if (o.params_in && run_params(&app, o.params_in, 0) < 0) {
+        return 1;
+    }
+    struct hal_host_cfg hc = { o.lcm_url, NULL, "it2nav" };
+    hal_host_configure(&hc);
+    if (hal_init() < 0) {
+        return 1;
+    }
+    int err = it2_app_run(&app);
+    hal_deinit();
+    if (err == IT2_E_TIMEOUT) {
+        fprintf(stderr, "error: it2nav run: no sensor frame within %g s on %s: "
+                "motors stopped (is the simulator running?)\n",
+                o.timeout_s, o.lcm_url ? o.lcm_url : "the default LCM URL");
+        return 3;
+    }
+    if (err < 0) {
+        fprintf(stderr, "error: it2nav run: control loop stopped (%s)\n", it2_strerror(err));
+        return 1;
+    }
+    if (o.params_out && run_params(&app, o.params_out, 1) < 0) {
+        return 1;
+    }
+    return 0;
+}
