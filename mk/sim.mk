@@ -31,10 +31,10 @@ $(SIM): $(SIM_OBJS)
 
 # The SIL suite as one executable for tools/run-tests (it prints CMocka-like
 # summary lines, so each case counts). Paths are baked in at build time.
-$(SIL_RUNNER): $(SIL_SRCS) $(SIM) $(LCM_PY_STAMP) | lcm-net
+$(SIL_RUNNER): $(SIL_SRCS) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) | lcm-net
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
-	  'IT2SIM=$(abspath $(SIM)) PYTHONPATH=$(abspath $(LCM_PY_DIR)) \' \
+	  'IT2SIM=$(abspath $(SIM)) IT2NAV=$(abspath $(HOST)/it2nav) PYTHONPATH=$(abspath $(LCM_PY_DIR)) \' \
 	  '  exec $(abspath $(VENV_PY)) $(abspath tests/sil/run_sil.py) "$$@"' > $@
 	@chmod +x $@
 

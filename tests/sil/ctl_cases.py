@@ -1,0 +1,253 @@
+"""SIL cases of the controller (`it2nav run`): a scripted simulator sends
+frames over LCM and checks the answers, the safe stops and the error lines.
+And a short training run of the real pair through tools/experiment."""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import time
+
+import lcm
+from it2nav import motor_command_t, sensor_frame_t
+
+from runner import case, port
+from silkit import ROOT, lcm_url
+
+IT2NAV = os.environ.get("IT2NAV", os.path.join(ROOT, "build", "host", "it2nav"))
+EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
+
+
+class ScriptedSim:
+    """Plays the simulator's side of the lockstep against a real controller."""
+
+    def __init__(self, args=()):
+        self.url = lcm_url(port())
+        self.lc = lcm.LCM(self.url)
+        self.answers = []                   # (motor_command_t, raw bytes)
+        self.lc.subscribe("IT2_MOTORS", self._on_cmd)
+        self.tmp = tempfile.TemporaryDirectory()
+        self.err_path = os.path.join(self.tmp.name, "stderr")
+        self.err = open(self.err_path, "w+")
+        self.proc = subprocess.Popen([IT2NAV, "run", "--lcm", self.url] + list(args),
+                                     stdout=subprocess.DEVNULL, stderr=self.err)
+
+    def _on_cmd(self, _channel, data):
+        self.answers.append((motor_command_t.decode(data), bytes(data)))
+
+    @staticmethod
+    def make(seq, episode=0, step=0, ranges=None, goal=5.0, angle=0.1, **flags):
+        f = sensor_frame_t()
+        f.utime, f.seq, f.episode, f.step = seq * 100000, seq, episode, step
+        f.ranges_m = list(ranges) if ranges is not None else [2.5] * 15
+        f.range_max_m, f.goal_dist_m, f.goal_angle_rad = 5.0, goal, angle
+        f.eval = flags.get("eval", 0)
+        f.collision = flags.get("collision", 0)
+        f.goal_reached = flags.get("goal_reached", 0)
+        f.timeout = flags.get("timeout", 0)
+        f.done = flags.get("done", 0)
+        return f
+
+    def exchange(self, frame, wait=5.0):
+        """Publish frame (again every 0.2 s, as the simulator does) until
+        its answer arrives; returns (command, bytes)."""
+        data = frame.encode()
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < wait:
+            self.lc.publish("IT2_SENSORS", data)
+            t1 = time.monotonic()
+            while time.monotonic() - t1 < 0.2:
+                self.lc.handle_timeout(20)
+                for cmd, raw in self.answers:
+                    if cmd.seq == frame.seq:
+                        return cmd, raw
+        raise AssertionError("no answer to frame %d within %g s" % (frame.seq, wait))
+
+    def listen(self, secs):
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < secs:
+            self.lc.handle_timeout(20)
+
+    def finish(self, seq, timeout=10.0):
+        done = self.make(seq, done=1)
+        for _ in range(3):
+            self.lc.publish("IT2_SENSORS", done.encode())
+        return self.wait(timeout)
+
+    def wait(self, timeout=10.0):
+        try:
+            rc = self.proc.wait(timeout=timeout)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+                self.proc.wait()
+        self.err.seek(0)
+        self.stderr = self.err.read()
+        self.err.close()
+        self.tmp.cleanup()
+        return rc
+
+
+def drive(sim, n, start=0):
+    """n frames of one episode approaching the goal; returns the answers."""
+    return [sim.exchange(sim.make(start + s, step=s, goal=5.0 - 0.1 * s))[0] for s in range(n)]
+
+
+@case
+def test_controller_answers_every_frame_once_with_its_seq():
+    sim = ScriptedSim(["--seed", "3"])
+    cmds = drive(sim, 20)
+    assert [c.seq for c in cmds] == list(range(20))
+    for c in cmds:
+        assert c.utime == c.seq * 100000
+        assert 0 <= c.action <= 4 and all(math.isfinite(q) for q in c.q)
+    assert sim.finish(20) == 0, sim.stderr
+
+
+@case
+def test_controller_drives_by_the_speed_law_and_the_action_angle():
+    sim = ScriptedSim()
+    cmd, _ = sim.exchange(sim.make(0, ranges=[1.0] * 15))
+    v = (cmd.left_mps + cmd.right_mps) / 2
+    omega = (cmd.right_mps - cmd.left_mps) / 0.4
+    assert abs(v - 2.0 * 1.0 / 5.0) < 1e-6, v
+    angle = [30, 15, 0, -15, -30][cmd.action]
+    assert abs(omega * 0.1 - math.radians(angle)) < 1e-5, (omega, cmd.action)
+    assert sim.finish(1) == 0
+
+
+@case
+def test_repeated_frame_is_answered_with_the_same_bytes():
+    sim = ScriptedSim()
+    drive(sim, 3)
+    f = sim.make(3, step=3, goal=4.7)
+    _, first = sim.exchange(f)
+    n = len(sim.answers)
+    sim.lc.publish("IT2_SENSORS", f.encode())
+    sim.listen(0.5)
+    repeats = [raw for cmd, raw in sim.answers[n:] if cmd.seq == 3]
+    assert repeats == [first], "%d repeats" % len(repeats)
+    assert sim.finish(4) == 0
+
+
+@case
+def test_nan_range_stops_the_motors_names_the_frame_and_the_loop_goes_on():
+    sim = ScriptedSim()
+    drive(sim, 2)
+    bad = [2.5] * 15
+    bad[6] = float("nan")
+    cmd, _ = sim.exchange(sim.make(2, step=2, ranges=bad))
+    assert (cmd.left_mps, cmd.right_mps, cmd.action) == (0.0, 0.0, -1)
+    neg = [2.5] * 15
+    neg[0] = -1.0
+    cmd, _ = sim.exchange(sim.make(3, step=3, ranges=neg))
+    assert cmd.action == -1
+    cmd, _ = sim.exchange(sim.make(4, step=0))
+    assert cmd.action >= 0
+    assert sim.finish(5) == 0
+    lines = [l for l in sim.stderr.splitlines() if "bad sensor frame" in l]
+    assert len(lines) == 2 and lines[0].endswith("seq (2)"), sim.stderr
+
+
+@case
+def test_undecodable_frames_are_dropped_reported_once_and_the_loop_goes_on():
+    sim = ScriptedSim()
+    drive(sim, 1)
+    good = sim.make(1, step=1, goal=4.9).encode()
+    for junk in (b"\x00" * 7, good[:-5], b"\xff" * len(good)):
+        sim.lc.publish("IT2_SENSORS", junk)
+    sim.listen(0.3)
+    cmd, _ = sim.exchange(sim.make(1, step=1, goal=4.9))
+    assert cmd.action >= 0
+    assert sim.finish(2) == 0
+    lines = [l for l in sim.stderr.splitlines() if "does not decode" in l]
+    assert len(lines) == 1, sim.stderr
+
+
+@case
+def test_controller_stops_the_motors_and_exits_3_when_the_simulator_vanishes():
+    sim = ScriptedSim(["--timeout", "1"])
+    drive(sim, 5)
+    t0 = time.monotonic()
+    while sim.proc.poll() is None and time.monotonic() - t0 < 5:
+        sim.lc.handle_timeout(50)
+    sim.listen(0.2)
+    rc = sim.wait()
+    assert rc == 3, (rc, sim.stderr)
+    assert "no sensor frame within 1 s" in sim.stderr and "motors stopped" in sim.stderr, sim.stderr
+    stops = [c for c, _ in sim.answers if c.seq == -1]
+    assert stops and all(c.left_mps == 0.0 and c.right_mps == 0.0 for c in stops)
+
+
+@case
+def test_controller_with_no_simulator_at_all_exits_3():
+    sim = ScriptedSim(["--timeout", "0.5"])
+    rc = sim.wait()
+    assert rc == 3 and sim.stderr.count("\n") <= 3, (rc, sim.stderr)
+
+
+@case
+def test_unknown_algorithm_is_a_usage_error():
+    p = subprocess.run([IT2NAV, "run", "--algo", "sarsa-lambda"], capture_output=True,
+                       text=True, timeout=10)
+    assert p.returncode == 2 and "unknown algorithm 'sarsa-lambda'" in p.stderr, p.stderr
+
+
+@case
+def test_saved_parameters_reload_and_a_corrupt_file_is_refused():
+    with tempfile.TemporaryDirectory() as tmp:
+        params = os.path.join(tmp, "p.bin")
+        sim = ScriptedSim(["--params-out", params])
+        drive(sim, 10)
+        assert sim.finish(10) == 0, sim.stderr
+        blob = open(params, "rb").read()
+        assert len(blob) == 16 + 4 * (12 * 3 + 5 * 81) + 4, len(blob)
+        sim = ScriptedSim(["--params-in", params])
+        assert sim.exchange(sim.make(0))[0].action >= 0
+        assert sim.finish(1) == 0, sim.stderr
+        bad = bytearray(blob)
+        bad[100] ^= 0x40
+        open(params, "wb").write(bad)
+        p = subprocess.run([IT2NAV, "run", "--params-in", params, "--timeout", "0.5"],
+                           capture_output=True, text=True, timeout=10)
+        assert p.returncode == 1, (p.returncode, p.stderr)
+        assert "%s: cannot load parameters (corrupt data)" % params in p.stderr, p.stderr
+
+
+def experiment(out, seed=4, algo="it2fnn-q", noise="0.05"):
+    return subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+                           "--algo", algo, "--episodes", "3", "--seed", str(seed),
+                           "--noise", noise, "--out", out, "--quiet"],
+                          capture_output=True, text=True, timeout=120)
+
+
+@case
+def test_short_training_run_writes_a_valid_result():
+    with tempfile.TemporaryDirectory() as tmp:
+        p = experiment(tmp)
+        assert p.returncode == 0, p.stderr
+        r = json.load(open(os.path.join(tmp, "result.json")))
+        assert list(r) == ["map", "algo", "seed", "noise", "episodes",
+                           "first_goal_episode", "eval"], list(r)
+        assert r["algo"] == "it2fnn-q" and r["seed"] == 4 and r["noise"] == 0.05
+        assert [e["index"] for e in r["episodes"]] == [0, 1, 2]
+        for e in r["episodes"]:
+            assert e["outcome"] in ("goal", "collision", "timeout")
+            assert 1 <= e["steps"] <= 2000 and abs(e["sim_time_s"] - 0.1 * e["steps"]) < 1e-6
+        goals = [e["index"] for e in r["episodes"] if e["outcome"] == "goal"]
+        assert r["first_goal_episode"] == (goals[0] if goals else None)
+        ev = r["eval"]
+        assert ev["outcome"] in ("goal", "collision", "timeout")
+        assert len(ev["path"]) == ev["steps"] + 1 and ev["path_length_m"] >= 0.0
+        assert ev["min_clearance_m"] >= 0.0
+
+
+@case
+def test_same_seed_same_result_bytes_for_every_algorithm():
+    for algo in ("it2fnn-q", "fnn-q", "bp-q"):
+        with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+            assert experiment(a, 7, algo).returncode == 0
+            assert experiment(b, 7, algo).returncode == 0
+            ra = open(os.path.join(a, "result.json"), "rb").read()
+            rb = open(os.path.join(b, "result.json"), "rb").read()
+            assert ra == rb, algo
