@@ -47,7 +47,6 @@ endef
 $(foreach v,$(NET_VARIANTS),$(eval $(call NET_VARIANT,$(v))))
 
 # Made by pattern rules only, so make would delete them as intermediate.
-.SECONDARY: $(NET_VAR_OBJS)
 
 TESTS += $(NET_VAR_BINS)
 # test-build's prerequisites were read before this fragment: add ours.
