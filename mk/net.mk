@@ -46,8 +46,6 @@ endef
 
 $(foreach v,$(NET_VARIANTS),$(eval $(call NET_VARIANT,$(v))))
 
-# Made by pattern rules only, so make would delete them as intermediate.
-
 TESTS += $(NET_VAR_BINS)
 # test-build's prerequisites were read before this fragment: add ours.
 test-build: $(NET_VAR_BINS)

@@ -55,6 +55,7 @@ uint64_t hal_time_us(void)
  * IT2_E_TIMEOUT once the clock passes deadline (ticks). */
 static int rx_wait(uint64_t deadline)
 {
+    unsigned idle = 0;
     for (;;) {
         int c = board_uart_getc();
         if (c >= 0) {
@@ -65,7 +66,7 @@ static int rx_wait(uint64_t deadline)
             if (r != 0) {
                 return r;
             }
-        } else if (board_clock_ticks() >= deadline) {
+        } else if (++idle % 256u == 0u && board_clock_ticks() >= deadline) {
             return IT2_E_TIMEOUT;
         }
     }
@@ -187,7 +188,8 @@ static int take_config(struct mcu_config *cfg)
         stats.corrupt++;
         return IT2_E_CORRUPT;
     }
-    if (c.algo != MCU_ALGO_IT2FNN || c.frame_timeout_ms == 0u) {
+    if (c.algo != MCU_ALGO_IT2FNN || c.frame_timeout_ms == 0u ||
+        !(c.greedy_prob >= 0.0f && c.greedy_prob <= 1.0f)) {
         return IT2_E_INVAL;
     }
     *cfg = c;

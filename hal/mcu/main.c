@@ -1,6 +1,8 @@
 /* The firmware image: wait for the bridge's CONFIG, build IT2FNN-Q from
- * its seed as `it2nav run` does on the host, run the control loop until
- * the peer says done, report, exit. */
+ * its seed exactly as `it2nav run --seed` does on the host
+ * (hal/host/cli/cmd_run.c), run the control loop until the peer says
+ * done, report, exit. Same seed, same frames: the same commands, bit for
+ * bit, which `make pil` checks against the host run. */
 #include <string.h>
 
 #include "app/it2_app.h"
@@ -31,8 +33,10 @@ static __attribute__((noinline)) int setup(const struct mcu_config *cfg)
         return err;
     }
     it2_agent_cfg_default(&acfg);
+    acfg.greedy_prob = cfg->greedy_prob;
     acfg.sarsa = (cfg->flags & MCU_CFG_SARSA) != 0;
-    it2_agent_init(&agent, &model, &acfg, cfg->seed);
+    /* As the host: the exploration stream must not repeat the weights'. */
+    it2_agent_init(&agent, &model, &acfg, cfg->seed ^ 0xa5a5a5a5u);
     it2_app_cfg_default(&appcfg);
     appcfg.learn = (cfg->flags & MCU_CFG_LEARN) != 0;
     appcfg.explore = (cfg->flags & MCU_CFG_EXPLORE) != 0;
@@ -58,7 +62,7 @@ int main(void)
 
     hal_init();
     while ((err = hal_mcu_config_read(&cfg, 0u)) < 0) {
-        hal_log("config refused (only it2fnn-q, timeout > 0)", err);
+        hal_log("config refused (it2fnn-q only, timeout > 0, greedy 0..1)", err);
     }
     memset(&bye, 0, sizeof bye);
     err = setup(&cfg);

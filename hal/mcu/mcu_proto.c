@@ -226,6 +226,7 @@ int mcu_config_decode(const uint8_t *p, size_t n, struct mcu_config *c)
     c->frame_timeout_ms = mcu_get32(p + 4);
     c->flags = p[8];
     c->algo = p[9];
+    c->greedy_prob = get_f32(p + 10);
     return IT2_OK;
 }
 
@@ -236,5 +237,6 @@ size_t mcu_config_encode(const struct mcu_config *c,
     mcu_put32(out + 4, c->frame_timeout_ms);
     out[8] = c->flags;
     out[9] = c->algo;
+    put_f32(out + 10, c->greedy_prob);
     return MCU_CONFIG_BYTES;
 }

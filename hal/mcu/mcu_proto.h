@@ -11,7 +11,8 @@
  *
  * Payloads (all little-endian, floats as IEEE-754 binary32 bits):
  *   HELLO   (MCU)    u32 version, u32 rx_max (largest payload it accepts)
- *   CONFIG  (bridge) u32 seed, u32 frame_timeout_ms, u8 flags, u8 algo
+ *   CONFIG  (bridge) u32 seed, u32 frame_timeout_ms, u8 flags, u8 algo,
+ *                    f32 greedy_prob
  *   FRAME   (bridge) i64 utime, i32 seq, i32 episode, i32 step,
  *                    f32 ranges_m[15], f32 range_max_m, f32 goal_dist_m,
  *                    f32 goal_angle_rad, u8 eval, collision, goal_reached,
@@ -45,7 +46,7 @@
 
 #define MCU_FRAME_BYTES 97u
 #define MCU_COMMAND_BYTES 52u
-#define MCU_CONFIG_BYTES 10u
+#define MCU_CONFIG_BYTES 14u
 #define MCU_HELLO_BYTES 8u
 
 enum mcu_msg {
@@ -72,6 +73,7 @@ struct mcu_config {
     uint32_t frame_timeout_ms;  /* a bridge silent this long is lost; > 0 */
     uint8_t flags;              /* MCU_CFG_* */
     uint8_t algo;               /* MCU_ALGO_* */
+    float greedy_prob;          /* probability of the greedy action, 0..1 */
 };
 
 /* What the firmware reports when the run ends, in this order. */

@@ -128,7 +128,7 @@ static void test_frame_survives_encoding_and_receipt_bit_for_bit(void **state)
 static void test_command_and_config_round_trip(void **state)
 {
     struct hal_command c = { -5, 42, 0.5f, -0.25f, 3, { 1, 2, 3, 4, 5 }, -0.3f, 9 }, d;
-    struct mcu_config k = { 0xdeadbeefu, 5000u, MCU_CFG_LEARN | MCU_CFG_SARSA, 0 }, m;
+    struct mcu_config k = { 0xdeadbeefu, 5000u, MCU_CFG_LEARN | MCU_CFG_SARSA, 0, 0.85f }, m;
     uint8_t p[MCU_COMMAND_BYTES];
     (void)state;
 
@@ -145,6 +145,7 @@ static void test_command_and_config_round_trip(void **state)
     assert_int_equal(m.seed, 0xdeadbeefu);
     assert_int_equal(m.frame_timeout_ms, 5000u);
     assert_int_equal(m.flags, MCU_CFG_LEARN | MCU_CFG_SARSA);
+    assert_true(m.greedy_prob == 0.85f);
 }
 
 static void test_payload_of_the_wrong_length_does_not_decode(void **state)
@@ -505,9 +506,9 @@ static void test_hal_timeout_stops_the_motors(void **state)
     assert_true(c.left_mps == 0.0f && c.right_mps == 0.0f);
 }
 
-static void rx_config(uint8_t algo, uint32_t timeout_ms)
+static void rx_config(uint8_t algo, uint32_t timeout_ms, float greedy)
 {
-    struct mcu_config k = { 17u, timeout_ms, MCU_CFG_LEARN, algo };
+    struct mcu_config k = { 17u, timeout_ms, MCU_CFG_LEARN, algo, greedy };
     uint8_t p[MCU_CONFIG_BYTES];
     mcu_config_encode(&k, p);
     wire_n = 0;
@@ -522,14 +523,17 @@ static void test_hal_config_read_says_hello_and_takes_only_what_it_can_run(void 
     size_t len;
     (void)state;
 
-    rx_config(1, 5000);
-    rx_config(MCU_ALGO_IT2FNN, 0);
-    rx_config(MCU_ALGO_IT2FNN, 2500);
+    rx_config(1, 5000, 0.85f);
+    rx_config(MCU_ALGO_IT2FNN, 0, 0.85f);
+    rx_config(MCU_ALGO_IT2FNN, 5000, 1.5f);
+    rx_config(MCU_ALGO_IT2FNN, 2500, 0.5f);
+    assert_int_equal(hal_mcu_config_read(&k, 100), IT2_E_INVAL);
     assert_int_equal(hal_mcu_config_read(&k, 100), IT2_E_INVAL);
     assert_int_equal(hal_mcu_config_read(&k, 100), IT2_E_INVAL);
     assert_int_equal(hal_mcu_config_read(&k, 100), IT2_OK);
     assert_int_equal(k.seed, 17u);
     assert_int_equal(k.frame_timeout_ms, 2500u);
+    assert_true(k.greedy_prob == 0.5f);
     assert_int_equal(tx_message(0, &type, p, &len), 0);
     assert_int_equal(type, MCU_MSG_HELLO);
     assert_int_equal(mcu_get32(p), MCU_PROTO_VERSION);
