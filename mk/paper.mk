@@ -1,0 +1,67 @@
+# Reproducing the paper (docs/results.md): the sweep of algorithms x seeds x
+# maps x noise (tools/sweep), its summary, the shortest paths (tools/planner)
+# and the figures (tools/figures). Neither the sweep nor the figures is part
+# of `make test`; tests/paper/ (registered in TESTS) is their smoke test.
+#
+#   make sweep     3 algorithms x SEEDS on MAPS, noise SWEEP_NOISE, then
+#                  GEN_ALGOS x SEEDS on GEN_MAPS (noise GEN_NOISE): build/sweep/
+#   make figures   build/figures/ from build/sweep/; cited PNGs to docs/img/
+#   make paper     sweep, then figures
+#
+# The sweep resumes: finished runs are kept. After changing the model or the
+# simulator, remove build/sweep/ (or give SWEEP_DIR=) to measure again.
+
+ALGOS       ?= it2fnn-q,fnn-q,bp-q
+SEEDS       ?= 1-30
+MAPS        ?= maps/default.json
+SWEEP_NOISE ?= 0,0.05
+GEN_ALGOS   ?= it2fnn-q
+GEN_MAPS    ?= maps/corridor.json,maps/cluttered.json,maps/u-trap.json,maps/narrow-gap.json
+GEN_NOISE   ?= 0
+EPISODES    ?= 100
+JOBS        ?=
+SWEEP_DIR   ?= $(BUILD)/sweep
+FIGURES_DIR ?= $(BUILD)/figures
+PAPER_DOC   := docs/results.md
+
+# matplotlib and friends: the same pinned list as the viz fragment when it
+# is there (tools/viz/requirements.txt), else the same top-level pins; a
+# stamp of our own, so neither fragment's stamp decides for the other.
+PAPER_PY_PINS  := matplotlib==3.11.2 numpy==2.4.6 pillow==13.0.0
+PAPER_PY_REQS  := $(wildcard tools/viz/requirements.txt)
+PAPER_PY_STAMP := $(VENV)/.paper-py.stamp
+
+PAPER_JOBS  = $(if $(JOBS),--jobs $(JOBS))
+PAPER_TEST  := $(HOST)/tests/paper-tests
+PAPER_SRCS  := $(sort $(wildcard tools/paper/*.py tests/paper/*.py)) tools/sweep tools/planner tools/figures
+
+TESTS += $(PAPER_TEST)
+
+.PHONY: sweep figures paper
+
+sweep: host lcm-net $(PAPER_PY_STAMP) ## the paper's sweep into build/sweep/ (SEEDS= MAPS= ALGOS= JOBS= ...)
+	tools/sweep --algos $(ALGOS) --seeds $(SEEDS) --maps $(MAPS) --episodes $(EPISODES) \
+	  --noise $(SWEEP_NOISE) $(PAPER_JOBS) --out $(SWEEP_DIR)
+	$(if $(strip $(GEN_MAPS)),tools/sweep --algos $(GEN_ALGOS) --seeds $(SEEDS) --maps $(GEN_MAPS) \
+	  --episodes $(EPISODES) --noise $(GEN_NOISE) $(PAPER_JOBS) --out $(SWEEP_DIR))
+
+figures: host lcm-net $(PAPER_PY_STAMP) ## Fig. 6-10 and Table 2 into build/figures/ from build/sweep/
+	$(VENV_PY) tools/figures $(SWEEP_DIR) --out $(FIGURES_DIR) --docs $(PAPER_DOC)
+
+paper: sweep ## the sweep, then the figures
+	@$(MAKE) --no-print-directory figures
+
+$(PAPER_PY_STAMP): $(PAPER_PY_REQS) $(LCM_STAMP)
+	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input \
+	  $(if $(PAPER_PY_REQS),-r $(PAPER_PY_REQS),$(PAPER_PY_PINS))
+	@$(VENV_PY) -c 'import matplotlib, numpy' || \
+	  { echo "error: paper.mk: matplotlib/numpy not importable after pip install" >&2; exit 1; }
+	@touch $@
+
+# The smoke suite as one executable for tools/run-tests (CMocka-like lines).
+# it2sim by its path: mk/sim.mk, which names it, is read after this file.
+$(PAPER_TEST): $(PAPER_SRCS) $(HOST)/it2sim $(HOST)/it2nav $(PAPER_PY_STAMP) | lcm-net
+	@mkdir -p $(@D)
+	@printf '%s\n' '#!/bin/sh' \
+	  'exec $(abspath $(VENV_PY)) $(abspath tests/paper/run_paper_tests.py) "$$@"' > $@
+	@chmod +x $@

@@ -1,0 +1,529 @@
+#!/usr/bin/env python3
+"""Smoke tests of the paper-reproduction tooling (tools/planner, tools/sweep,
+tools/figures, tools/paper/): the planner against hand-computed lengths, an
+independent clearance check and a grid search; the statistics against
+printed tables; the summary on made-up results whose answers are worked out
+here; and a real sweep (2 algorithms x 2 seeds x 2 noise levels x 3 episodes
+on tests/paper/maps/small.json) through resume, summarize and figures.
+Prints CMocka-like lines so tools/run-tests counts each case.
+
+  run_paper_tests.py [SUBSTRING...]    run the cases whose name contains one
+"""
+import heapq
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TOOLS = os.path.join(ROOT, "tools")
+sys.path.insert(0, TOOLS)
+from paper import geometry, planner, stats, sweep  # noqa: E402
+
+SMALL_MAP = os.path.join(ROOT, "tests", "paper", "maps", "small.json")
+SHIPPED = sorted(os.path.join(ROOT, "maps", f) for f in os.listdir(os.path.join(ROOT, "maps")))
+R, RHO = 0.2, 0.3
+TMP = tempfile.mkdtemp(prefix="paper-tests-")
+CASES = []
+
+
+def case(fn):
+    CASES.append(fn)
+    return fn
+
+
+def tool(name, *args, timeout=120):
+    p = subprocess.run([sys.executable, os.path.join(TOOLS, name)] + list(args),
+                       capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    return p.returncode, p.stdout, p.stderr
+
+
+def write_map(name, doc):
+    path = os.path.join(TMP, name + ".json")
+    doc = dict({"name": name, "start": {"x": 1.0, "y": 2.0}, "goal": {"x": 9.0, "y": 2.0}}, **doc)
+    with open(path, "w") as f:
+        json.dump(doc, f)
+    return path
+
+
+def close(a, b, rel, what):
+    assert abs(a - b) <= rel * abs(b), "%s: %.9g, expected %.9g (rel. tol. %g)" % (what, a, b, rel)
+
+
+# ------------------------------------------------------------- planner
+
+def clearance(m, p):
+    """Test-local distance from p to the nearest obstacle or wall: boxes in
+    their own frame, circles by centre, triangles/polygons by edges."""
+    best = min(p[0], p[1], m["width"] - p[0], m["height"] - p[1])
+    for o in m["obstacles"]:
+        if o["type"] == "circle":
+            d = math.hypot(p[0] - o["x"], p[1] - o["y"]) - o["r"]
+        elif o["type"] == "box":
+            c, s = math.cos(-o.get("angle", 0.0)), math.sin(-o.get("angle", 0.0))
+            x, y = p[0] - o["x"], p[1] - o["y"]
+            lx, ly = abs(c * x - s * y) - o["w"] / 2, abs(s * x + c * y) - o["h"] / 2
+            d = math.hypot(max(lx, 0.0), max(ly, 0.0)) if max(lx, ly) > 0 else 0.0
+        else:
+            pts = o["points"]
+            n = len(pts)
+            signs = set()
+            d = math.inf
+            for i in range(n):
+                a, b = pts[i], pts[(i + 1) % n]
+                signs.add((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) > 0)
+                d = min(d, geometry.point_segment_distance(p, a, b))
+            d = 0.0 if len(signs) == 1 else d
+        best = min(best, d)
+    return best
+
+
+def check_path(map_path, result):
+    """The path starts at the start, ends within the goal radius, keeps the
+    disc clear (arcs are drawn as chords that cut in by at most 1e-5 m)
+    and its polyline is as long as the reported length."""
+    with open(map_path) as f:
+        m = json.load(f)
+    path = result["path"]
+    assert path[0] == [m["start"]["x"], m["start"]["y"]], "path starts at %s" % path[0]
+    g = (m["goal"]["x"], m["goal"]["y"])
+    assert math.dist(path[-1], g) <= RHO + 1e-5, "path ends %.6f m from the goal" % math.dist(path[-1], g)
+    total = 0.0
+    for a, b in zip(path, path[1:]):
+        L = math.dist(a, b)
+        total += L
+        k = max(1, int(L / 0.005))
+        for i in range(k + 1):
+            p = (a[0] + (b[0] - a[0]) * i / k, a[1] + (b[1] - a[1]) * i / k)
+            c = clearance(m, p)
+            assert c >= R - 2e-5, "%s: the disc at (%.4f, %.4f) has %.6f m clearance" % (
+                map_path, p[0], p[1], c)
+    close(total, result["length_m"], 1e-4, "polyline length")
+
+
+def plan_json(map_path):
+    out = os.path.join(TMP, os.path.basename(map_path) + ".plan.json")
+    rc, so, se = tool("planner", map_path, "--json", out)
+    assert rc == 0, "planner exit %d: %s" % (rc, se)
+    with open(out) as f:
+        doc = json.load(f)
+    assert so.strip() == "%.6f m" % doc["length_m"], "printed %r" % so
+    return doc
+
+
+@case
+def test_planner_open_map_length_is_straight_line_minus_goal_radius():
+    path = write_map("open", {"width": 10.0, "height": 8.0, "goal": {"x": 8.0, "y": 6.5},
+                              "obstacles": []})
+    doc = plan_json(path)
+    close(doc["length_m"], math.hypot(7.0, 4.5) - RHO, 1e-6, "length")
+    check_path(path, doc)
+
+
+@case
+def test_planner_one_box_length_matches_hand_computation():
+    # Around the top of a 1 x 1 box at (5, 2): tangent from the start to the
+    # corner circle at (4.5, 2.5) (radius r), its arc, the top edge pushed
+    # out by r, and the mirror image down to the goal disc.
+    path = write_map("box", {"width": 10.0, "height": 4.0,
+                             "obstacles": [{"type": "box", "x": 5.0, "y": 2.0, "w": 1.0, "h": 1.0}]})
+    d = math.hypot(3.5, 0.5)
+    turn = math.atan2(0.5, 3.5) + math.asin(R / d)
+    hand = 2 * math.sqrt(d * d - R * R) + 2 * R * turn + 1.0 - RHO
+    doc = plan_json(path)
+    close(doc["length_m"], hand, 0.01, "length (brief: within 1 %)")
+    close(doc["length_m"], hand, 1e-6, "length (exact planner)")
+    check_path(path, doc)
+
+
+@case
+def test_planner_one_circle_length_matches_hand_computation():
+    # Tangents from start and goal to the circle grown by r, and the arc
+    # between the two tangent points.
+    path = write_map("circle", {"width": 10.0, "height": 4.0,
+                                "obstacles": [{"type": "circle", "x": 5.0, "y": 2.0, "r": 0.5}]})
+    Rg, d = 0.5 + R, 4.0
+    hand = 2 * math.sqrt(d * d - Rg * Rg) + Rg * (math.pi - 2 * math.acos(Rg / d)) - RHO
+    doc = plan_json(path)
+    close(doc["length_m"], hand, 1e-6, "length")
+    check_path(path, doc)
+
+
+@case
+def test_planner_leaves_an_arc_that_a_neighbour_blocks():
+    # A thin post from the top wall to 0.3 m above the circle: both tangent
+    # points of the way over the grown circle (the shorter way from a start
+    # 0.3 m above the axis) are free, the arc between them is not; so the
+    # path goes under the circle.
+    path = write_map("blocked-arc", {"width": 10.0, "height": 4.0, "start": {"x": 3.5, "y": 2.3},
+                                     "goal": {"x": 7.0, "y": 2.0}, "obstacles": [
+                                         {"type": "circle", "x": 5.0, "y": 2.0, "r": 0.5},
+                                         {"type": "box", "x": 5.0, "y": 3.4, "w": 0.05, "h": 1.2}]})
+    Rg, dS, dG = 0.5 + R, math.hypot(1.5, 0.3), 2.0
+    below = 2 * math.pi - math.atan2(0.3, -1.5)     # from C->S round the bottom to C->G
+    turn = below - math.acos(Rg / dS) - math.acos(Rg / dG)
+    hand = math.sqrt(dS * dS - Rg * Rg) + math.sqrt(dG * dG - Rg * Rg) + Rg * turn - RHO
+    doc = plan_json(path)
+    close(doc["length_m"], hand, 1e-6, "length")
+    check_path(path, doc)
+
+
+@case
+def test_planner_ends_on_an_arc_where_an_obstacle_covers_the_goal():
+    # The grown circle (radius 0.55 about (8.5, 2)) covers the goal point
+    # (9, 2): the path runs along its arc to where the arc meets the goal
+    # disc (law of cosines), after the tangent from the start.
+    path = write_map("covered", {"width": 10.0, "height": 4.0,
+                                 "obstacles": [{"type": "circle", "x": 8.5, "y": 2.0, "r": 0.35}]})
+    Rg, d, D = 0.35 + R, 7.5, 0.5
+    meet = math.acos((D * D + Rg * Rg - RHO * RHO) / (2 * Rg * D))
+    touch = math.pi - math.acos(Rg / d)
+    hand = math.sqrt(d * d - Rg * Rg) + Rg * (touch - meet)
+    doc = plan_json(path)
+    close(doc["length_m"], hand, 1e-6, "length")
+    check_path(path, doc)
+
+
+@case
+def test_planner_takes_a_gap_exactly_as_wide_as_the_disc():
+    # Two boxes leave a gap of 0.4 m + 1 mm on the straight line: the disc
+    # passes, so the length is the straight line.
+    path = write_map("gap", {"width": 10.0, "height": 4.0, "obstacles": [
+        {"type": "box", "x": 5.0, "y": 0.9, "w": 0.4, "h": 1.8 - 0.0005 * 2},
+        {"type": "box", "x": 5.0, "y": 3.1, "w": 0.4, "h": 1.8 - 0.0005 * 2}]})
+    doc = plan_json(path)
+    close(doc["length_m"], 8.0 - RHO, 1e-6, "length")
+    check_path(path, doc)
+
+
+@case
+def test_planner_reports_no_path_when_a_wall_cuts_off_the_goal():
+    path = write_map("walled", {"width": 10.0, "height": 4.0, "obstacles": [
+        {"type": "box", "x": 5.0, "y": 2.0, "w": 0.2, "h": 3.7}]})
+    rc, so, se = tool("planner", path)
+    assert rc == 1 and "no collision-free path" in se, "exit %d, stderr %r" % (rc, se)
+
+
+@case
+def test_planner_refuses_a_missing_map_with_status_2():
+    rc, so, se = tool("planner", os.path.join(TMP, "nope.json"))
+    assert rc == 2 and se.startswith("error: planner:"), "exit %d, stderr %r" % (rc, se)
+
+
+@case
+def test_planner_paths_on_shipped_maps_keep_the_disc_clear():
+    for path in SHIPPED + [SMALL_MAP]:
+        check_path(path, plan_json(path))
+
+
+def grid_length(m, h):
+    """16-connected A* on an h grid over cells whose disc clears everything
+    by r + h sqrt(5) / 2 (half the longest move, so every move is
+    collision-free): an upper bound of the shortest path. Measured 1 to 5 %
+    above the exact length on the shipped maps (16-connectivity alone costs up
+    to 2.7 %, the margin's detours the rest)."""
+    nx, ny = int(m.width / h) + 1, int(m.height / h) + 1
+    free = [[m.clearance((i * h, j * h)) >= R + h * math.sqrt(5.0) / 2 for j in range(ny)]
+            for i in range(nx)]
+    s = (round(m.start[0] / h), round(m.start[1] / h))
+    snap = math.dist((s[0] * h, s[1] * h), m.start)
+    g = m.goal
+    dist = {s: 0.0}
+    heap = [(0.0, 0.0, s)]
+    steps = [(dx, dy, math.hypot(dx, dy) * h) for dx in range(-2, 3) for dy in range(-2, 3)
+             if math.gcd(dx, dy) == 1]
+    while heap:
+        _, d, c = heapq.heappop(heap)
+        if d > dist[c]:
+            continue
+        if math.dist((c[0] * h, c[1] * h), g) <= RHO:
+            return d + snap
+        for dx, dy, L in steps:
+            n = (c[0] + dx, c[1] + dy)
+            if 0 <= n[0] < nx and 0 <= n[1] < ny and free[n[0]][n[1]] and d + L < dist.get(n, math.inf):
+                dist[n] = d + L
+                est = max(0.0, math.dist((n[0] * h, n[1] * h), g) - RHO)
+                heapq.heappush(heap, (d + L + est, d + L, n))
+    return None
+
+
+@case
+def test_planner_length_lies_just_below_a_16_connected_grid_search():
+    for name in ("default", "u-trap"):
+        m = geometry.load_map(os.path.join(ROOT, "maps", name + ".json"))
+        exact = planner.plan(m).length_m
+        grid = grid_length(m, 0.05)
+        assert grid is not None, "%s: grid search found no path" % name
+        assert exact <= grid + 0.05, "%s: exact %.4f m above the grid's %.4f m" % (name, exact, grid)
+        assert exact >= grid / 1.08, "%s: exact %.4f m far below the grid's %.4f m" % (name, exact, grid)
+
+
+# ------------------------------------------------------------- statistics
+
+@case
+def test_t_quantile_matches_the_printed_table():
+    table = {1: 12.706, 2: 4.303, 5: 2.571, 10: 2.228, 29: 2.045, 30: 2.042, 120: 1.980}
+    for df, t in table.items():
+        assert abs(stats.t_quantile(0.975, df) - t) < 6e-4, "df %d: %.5f" % (df, stats.t_quantile(0.975, df))
+
+
+@case
+def test_t_cdf_inverts_t_quantile():
+    for df in (1, 3, 7, 19, 60):
+        for p in (0.6, 0.9, 0.975, 0.995):
+            assert abs(stats.t_cdf(stats.t_quantile(p, df), df) - p) < 1e-9, (df, p)
+
+
+@case
+def test_mean_ci_uses_the_t_quantile_of_n_minus_1_degrees():
+    xs = [2, 4, 4, 4, 5, 5, 7, 9]
+    n, mean, lo, hi = stats.mean_ci(xs)
+    half = 2.365 * math.sqrt(32 / 7) / math.sqrt(8)    # t(0.975, 7) = 2.365
+    assert n == 8 and mean == 5.0
+    assert abs(lo - (5 - half)) < 1e-3 and abs(hi - (5 + half)) < 1e-3, (lo, hi)
+    assert stats.mean_ci([3.0]) == (1, 3.0, None, None)
+    assert stats.mean_ci([]) == (0, None, None, None)
+
+
+@case
+def test_wilson_interval_matches_the_closed_form_and_its_symmetry():
+    rate, lo, hi = stats.wilson(0, 10)
+    assert rate == 0.0 and lo == 0.0 and abs(hi - 3.8415 / 13.8415) < 1e-4, hi   # z^2 / (n + z^2)
+    for k in range(11):
+        r, lo, hi = stats.wilson(k, 10)
+        r2, lo2, hi2 = stats.wilson(10 - k, 10)
+        assert lo <= r <= hi and abs(lo - (1 - hi2)) < 1e-12, (k, lo, hi2)
+    assert stats.wilson(0, 0) == (None, None, None)
+
+
+# ------------------------------------------------------------- summary on made-up runs
+
+def fake_run(out, key, algo, noise, seed, rewards, outcomes, fg, ev_outcome, ev_steps, ev_len):
+    d = sweep.run_dir(out, key, algo, noise, seed)
+    os.makedirs(d, exist_ok=True)
+    eps = [{"index": i, "outcome": o, "steps": 10 + i, "reward": r, "sim_time_s": (10 + i) / 10}
+           for i, (r, o) in enumerate(zip(rewards, outcomes))]
+    doc = {"map": key, "algo": algo, "seed": seed, "noise": noise, "episodes": eps,
+           "first_goal_episode": fg,
+           "eval": {"outcome": ev_outcome, "steps": ev_steps, "sim_time_s": ev_steps / 10,
+                    "path_length_m": ev_len, "min_clearance_m": 0.3, "path": [[0, 0], [1, 1]]}}
+    with open(os.path.join(d, "result.json"), "w") as f:
+        json.dump(doc, f)
+
+
+def fake_sweep(out, order=1):
+    os.makedirs(os.path.join(out, "m"), exist_ok=True)
+    with open(os.path.join(out, "m", "shortest.json"), "w") as f:
+        json.dump({"length_m": 10.0, "path": []}, f)
+    runs = [("it2fnn-q", 1, [-2.0, 0.0, 2.0], ["collision", "timeout", "goal"], 2, "goal", 100, 11.0),
+            ("it2fnn-q", 2, [-1.0, 1.0, 1.0], ["collision", "goal", "goal"], 1, "goal", 140, 13.0),
+            ("it2fnn-q", 3, [0.0, 0.0, 0.0], ["timeout", "timeout", "timeout"], None, "collision", 50, 4.0),
+            ("bp-q", 1, [-2.0, -2.0, -2.0], ["collision", "collision", "collision"], None, "timeout", 2000, 90.0)]
+    for algo, seed, rw, oc, fg, eo, es, el in runs[::order]:
+        fake_run(out, "m", algo, 0.0, seed, rw, oc, fg, eo, es, el)
+
+
+def summary_groups(out):
+    with open(os.devnull, "w") as null:
+        metrics, groups = sweep.summarize(out, null)
+    return {m["algo"] + str(m["seed"]): m for m in metrics}, {k[1]: g for k, g in groups}
+
+
+@case
+def test_summary_treats_a_null_first_goal_as_missing_and_counts_it():
+    out = os.path.join(TMP, "fake1")
+    fake_sweep(out)
+    _, g = summary_groups(out)
+    n, mean, lo, hi = g["it2fnn-q"]["first_goal"]
+    assert (n, mean, g["it2fnn-q"]["first_goal_never"]) == (2, 1.5, 1), (n, mean)
+    assert g["bp-q"]["first_goal"][:2] == (0, None) and g["bp-q"]["first_goal_never"] == 1
+
+
+@case
+def test_summary_normalises_rewards_by_the_range_of_the_map():
+    out = os.path.join(TMP, "fake2")
+    fake_sweep(out)
+    runs, _ = summary_groups(out)
+    # every reward of the map lies in [-2, 2]: (r + 2) / 4 summed over episodes
+    for key, rewards in (("it2fnn-q1", [-2, 0, 2]), ("it2fnn-q2", [-1, 1, 1]),
+                         ("it2fnn-q3", [0, 0, 0]), ("bp-q1", [-2, -2, -2])):
+        want = sum((r + 2) / 4 for r in rewards)
+        assert abs(runs[key]["cum_norm_reward"] - want) < 1e-12, (key, runs[key]["cum_norm_reward"])
+        assert abs(runs[key]["mean_reward"] - sum(rewards) / 3) < 1e-12, key
+
+
+@case
+def test_summary_greedy_steps_and_path_ratio_count_successful_evals_only():
+    out = os.path.join(TMP, "fake3")
+    fake_sweep(out)
+    runs, g = summary_groups(out)
+    it2 = g["it2fnn-q"]
+    assert it2["eval_success"][:2] == (2, 2 / 3), it2["eval_success"]
+    assert it2["eval_steps"][:2] == (2, 120.0), it2["eval_steps"]
+    assert abs(it2["path_ratio"][1] - 1.2) < 1e-12 and it2["path_ratio_within"] == 1
+    assert runs["it2fnn-q3"]["path_ratio"] is None
+    assert it2["train_collisions"][1] == 2 / 3 and g["bp-q"]["train_collisions"][1] == 3
+
+
+@case
+def test_summary_files_do_not_depend_on_the_order_runs_were_written():
+    a, b = os.path.join(TMP, "fake4a"), os.path.join(TMP, "fake4b")
+    fake_sweep(a, 1)
+    fake_sweep(b, -1)
+    summary_groups(a)
+    summary_groups(b)
+    summary_groups(a)
+    for name in ("summary.csv", "summary.md", "runs.csv"):
+        with open(os.path.join(a, name)) as fa, open(os.path.join(b, name)) as fb:
+            assert fa.read() == fb.read(), name
+
+
+@case
+def test_summary_ignores_a_partial_run():
+    out = os.path.join(TMP, "fake5")
+    fake_sweep(out)
+    d = sweep.run_dir(out, "m", "bp-q", 0.0, 2)
+    os.makedirs(d)
+    with open(os.path.join(d, "result.json"), "w") as f:
+        f.write('{"map": "m", "episodes": [')
+    _, g = summary_groups(out)
+    assert g["bp-q"]["runs"] == 1
+
+
+@case
+def test_seed_lists_take_ranges_and_lists_and_refuse_the_rest():
+    assert sweep.parse_seeds("1-3,5,7-8") == [1, 2, 3, 5, 7, 8]
+    assert sweep.parse_seeds("2,2,1") == [1, 2]
+    for bad in ("3-1", "x", "1-", ""):
+        try:
+            sweep.parse_seeds(bad)
+        except sweep.UsageError:
+            continue
+        raise AssertionError("accepted %r" % bad)
+
+
+# ------------------------------------------------------------- real sweep
+
+SWEEP = os.path.join(TMP, "sweep")
+SWEEP_ARGS = ["--algos", "it2fnn-q,bp-q", "--seeds", "1-2", "--maps", SMALL_MAP,
+              "--episodes", "3", "--noise", "0,0.05", "--jobs", "2", "--out", SWEEP]
+RUN_NAMES = ["%s/%s/noise%s/seed%d" % ("small", a, n, s) for a in ("it2fnn-q", "bp-q")
+             for n in ("0", "0.05") for s in (1, 2)]
+
+
+def sweep_once():
+    if not os.path.exists(os.path.join(SWEEP, "summary.csv")):
+        rc, so, se = tool("sweep", *SWEEP_ARGS)
+        assert rc == 0, "sweep exit %d\n%s%s" % (rc, so, se)
+        return so
+    return None
+
+
+@case
+def test_sweep_writes_one_result_per_run_in_the_tree_and_a_summary():
+    so = sweep_once() or ""
+    for name in RUN_NAMES:
+        r = sweep.load_result(os.path.join(SWEEP, name, "result.json"), 3)
+        assert r is not None, "no complete %s/result.json" % name
+        assert r["seed"] == int(name[-1]) and r["algo"] == name.split("/")[1]
+    progress = [ln for ln in so.splitlines() if ln.startswith("[")]
+    assert len(progress) == 8, "%d progress lines:\n%s" % (len(progress), so)
+    with open(os.path.join(SWEEP, "summary.csv")) as f:
+        lines = f.read().splitlines()
+    assert len(lines) == 1 + 4, lines     # 2 algorithms x 2 noise levels
+    assert os.path.exists(os.path.join(SWEEP, "small", "shortest.json"))
+
+
+@case
+def test_sweep_skips_complete_runs_and_reruns_a_partial_one():
+    sweep_once()
+    cut = os.path.join(SWEEP, RUN_NAMES[1], "result.json")
+    with open(cut) as f:
+        text = f.read()
+    with open(cut, "w") as f:
+        f.write(text[:len(text) // 2])
+    before = {n: os.stat(os.path.join(SWEEP, n, "result.json")).st_mtime_ns for n in RUN_NAMES}
+    time.sleep(0.01)
+    rc, so, se = tool("sweep", *SWEEP_ARGS)
+    assert rc == 0, se
+    assert so.count("done before") == 7, so
+    for n in RUN_NAMES:
+        changed = os.stat(os.path.join(SWEEP, n, "result.json")).st_mtime_ns != before[n]
+        assert changed == (n == RUN_NAMES[1]), "%s changed: %s" % (n, changed)
+    assert sweep.load_result(cut, 3) is not None
+
+
+@case
+def test_sweep_refuses_an_unknown_algorithm_with_status_2():
+    rc, so, se = tool("sweep", "--algos", "dqn", "--seeds", "1", "--maps", SMALL_MAP,
+                      "--out", os.path.join(TMP, "bad"))
+    assert rc == 2 and "unknown dqn" in se, se
+
+
+@case
+def test_summarize_again_gives_the_same_bytes():
+    sweep_once()
+    with open(os.path.join(SWEEP, "summary.md")) as f:
+        first = f.read()
+    rc, so, se = tool("sweep", "summarize", SWEEP)
+    assert rc == 0, se
+    with open(os.path.join(SWEEP, "summary.md")) as f:
+        assert f.read() == first
+    assert so.startswith(first)
+
+
+@case
+def test_figures_writes_every_figure_and_table2_and_copies_cited_pngs():
+    sweep_once()
+    out, docs = os.path.join(TMP, "figs"), os.path.join(TMP, "docs")
+    os.makedirs(docs, exist_ok=True)
+    with open(os.path.join(docs, "r.md"), "w") as f:
+        f.write("![a](img/fig8_paths.png) ![b](img/fig10_reward.png) ![c](img/none.png)\n")
+    rc, so, se = tool("figures", SWEEP, "--out", out, "--map", "small",
+                      "--docs", os.path.join(docs, "r.md"))
+    assert rc == 0, so + se
+    for name in ("fig6_steps.png", "fig7_time.png", "fig8_paths.png", "fig9_paths_noise.png",
+                 "fig10_reward.png"):
+        with open(os.path.join(out, name), "rb") as f:
+            assert f.read(8) == b"\x89PNG\r\n\x1a\n", name
+    with open(os.path.join(out, "table2.md")) as f:
+        t2 = f.read().splitlines()
+    assert len(t2) == 4 and t2[2].startswith("| IT2FNN-Q |") and t2[3].startswith("| BP-Q |"), t2
+    assert sorted(os.listdir(os.path.join(docs, "img"))) == ["fig10_reward.png", "fig8_paths.png"]
+    assert "img/none.png" in so
+
+
+# ------------------------------------------------------------- runner
+
+def main(argv):
+    chosen = [c for c in CASES if not argv or any(s in c.__name__ for s in argv)]
+    print("[==========] Running %d test(s)." % len(chosen), flush=True)
+    failed = []
+    for c in chosen:
+        print("[ RUN      ] %s" % c.__name__, flush=True)
+        t0 = time.monotonic()
+        try:
+            c()
+        except Exception:
+            traceback.print_exc(file=sys.stdout)
+            failed.append(c.__name__)
+            print("[  FAILED  ] %s" % c.__name__, flush=True)
+        else:
+            print("[       OK ] %s (%.1f s)" % (c.__name__, time.monotonic() - t0), flush=True)
+    shutil.rmtree(TMP, ignore_errors=True)
+    print("[==========] %d test(s) run." % len(chosen))
+    print("[  PASSED  ] %d test(s)." % (len(chosen) - len(failed)))
+    if failed:
+        print("[  FAILED  ] %d test(s), listed below:" % len(failed))
+        for name in failed:
+            print("[  FAILED  ] %s" % name)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

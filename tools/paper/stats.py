@@ -1,0 +1,87 @@
+"""Small-sample statistics without scipy: Student's t quantile (through the
+regularised incomplete beta function, solved by bisection), the t interval
+of a mean, and the Wilson score interval of a proportion."""
+import math
+from statistics import NormalDist
+
+Z975 = NormalDist().inv_cdf(0.975)   # 1.959964...
+
+
+def _betacf(a, b, x):
+    """Continued fraction of the incomplete beta function (modified Lentz)."""
+    tiny = 1e-300
+    qab, qap, qam = a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 500):
+        m2 = 2 * m
+        for num in (m * (b - m) * x / ((qam + m2) * (a + m2)),
+                    -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            break
+    return h
+
+
+def betainc(a, b, x):
+    """Regularised incomplete beta I_x(a, b), 0 <= x <= 1."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    ln = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
+          + a * math.log(x) + b * math.log1p(-x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return math.exp(ln) * _betacf(a, b, x) / a
+    return 1.0 - math.exp(ln) * _betacf(b, a, 1.0 - x) / b
+
+
+def t_cdf(t, df):
+    """P(T <= t) for Student's t with df degrees of freedom."""
+    tail = 0.5 * betainc(df / 2.0, 0.5, df / (df + t * t))
+    return 1.0 - tail if t >= 0.0 else tail
+
+
+def t_quantile(p, df):
+    """The t with P(T <= t) = p, for 0.5 <= p < 1 (bisection to 1e-12)."""
+    lo, hi = 0.0, 1.0
+    while t_cdf(hi, df) < p:
+        hi *= 2.0
+    while hi - lo > 1e-12 * max(1.0, hi):
+        mid = 0.5 * (lo + hi)
+        if t_cdf(mid, df) < p:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def mean_ci(xs, level=0.95):
+    """(n, mean, lo, hi) of the t interval; mean None without data, lo/hi
+    None with fewer than two values."""
+    n = len(xs)
+    if n == 0:
+        return 0, None, None, None
+    mean = math.fsum(xs) / n
+    if n < 2:
+        return n, mean, None, None
+    sd = math.sqrt(math.fsum((x - mean) ** 2 for x in xs) / (n - 1))
+    half = t_quantile(0.5 + level / 2.0, n - 1) * sd / math.sqrt(n)
+    return n, mean, mean - half, mean + half
+
+
+def wilson(k, n, z=Z975):
+    """(rate, lo, hi) of the Wilson score interval; None for n = 0."""
+    if n == 0:
+        return None, None, None
+    den = n + z * z
+    centre = (k + z * z / 2.0) / den
+    half = z / den * math.sqrt(k * (n - k) / n + z * z / 4.0)
+    lo = 0.0 if k == 0 else max(0.0, centre - half)
+    hi = 1.0 if k == n else min(1.0, centre + half)
+    return k / n, lo, hi
