@@ -53,7 +53,8 @@ def _episode_matrix(runs, field):
 
 
 def fig_per_episode(runs, field, ylabel, title, out_dir, name):
-    """Median and interquartile band of one field over seeds, per episode,
+    """Median and interquartile band of one field over seeds, per episode
+    (dotted: the median over the episodes that reached the goal only),
     above the share of seeds whose episode ended at the goal, in a
     collision or by timeout."""
     data = _episode_matrix(runs, field)
@@ -64,6 +65,12 @@ def fig_per_episode(runs, field, ylabel, title, out_dir, name):
     ax.fill_between(x, q1, q3, color="tab:blue", alpha=0.25, linewidth=0,
                     label="interquartile range")
     ax.plot(x, med, color="tab:blue", linewidth=1.4, label="median over %d seeds" % len(runs))
+    goal = np.array([[e["outcome"] == "goal" for e in r["result"]["episodes"][:data.shape[1]]]
+                     for r in runs])
+    at_goal = [np.median(data[goal[:, i], i]) if goal[:, i].any() else np.nan
+               for i in range(data.shape[1])]
+    ax.plot(x, at_goal, color="black", linewidth=0.9, linestyle=":",
+            label="median over the seeds whose episode reached the goal")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
