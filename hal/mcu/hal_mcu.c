@@ -55,7 +55,6 @@ uint64_t hal_time_us(void)
  * IT2_E_TIMEOUT once the clock passes deadline (ticks). */
 static int rx_wait(uint64_t deadline)
 {
-    unsigned idle = 0;
     for (;;) {
         int c = board_uart_getc();
         if (c >= 0) {
@@ -66,7 +65,7 @@ static int rx_wait(uint64_t deadline)
             if (r != 0) {
                 return r;
             }
-        } else if (++idle % 256u == 0u && board_clock_ticks() >= deadline) {
+        } else if (board_clock_ticks() >= deadline) {
             return IT2_E_TIMEOUT;
         }
     }

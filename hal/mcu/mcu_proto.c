@@ -40,11 +40,20 @@ void mcu_rx_init(struct mcu_rx *rx)
     memset(rx, 0, sizeof *rx);
 }
 
+/* A byte that cannot start a frame: the first of a run of them is
+ * reported, so a frame whose sync was damaged is counted as dropped. */
+static int rx_junk(struct mcu_rx *rx)
+{
+    int first = !rx->junk;
+    rx->junk = 1;
+    return first ? IT2_E_CORRUPT : 0;
+}
+
 /* A stray 0xA5 inside a dropped frame may be the next frame's sync. */
 static int rx_sync0(struct mcu_rx *rx, uint8_t byte)
 {
     rx->state = byte == MCU_SYNC0 ? RX_SYNC1 : RX_SYNC0;
-    return 0;
+    return byte == MCU_SYNC0 ? 0 : rx_junk(rx);
 }
 
 static int rx_body(struct mcu_rx *rx, uint8_t byte)
@@ -66,9 +75,14 @@ int mcu_rx_push(struct mcu_rx *rx, uint8_t byte)
     case RX_SYNC1:
         if (byte == MCU_SYNC1) {
             rx->state = RX_TYPE;
+            rx->junk = 0;
             return 0;
         }
-        return rx_sync0(rx, byte);
+        if (byte == MCU_SYNC0) {
+            return rx_junk(rx); /* the 0xA5 before it was not a sync */
+        }
+        rx->state = RX_SYNC0;
+        return rx_junk(rx);
     case RX_TYPE:
         rx->type = byte;
         rx->state = RX_LEN;

@@ -98,6 +98,7 @@ struct mcu_rx {
     uint8_t type;       /* type of the frame being received */
     uint8_t len;        /* its payload length */
     uint8_t pos;        /* payload + crc bytes received so far */
+    uint8_t junk;       /* 1 while skipping bytes that start no frame */
     uint8_t buf[MCU_PROTO_RX_MAX + 4]; /* payload, then the crc */
 };
 
@@ -106,9 +107,10 @@ void mcu_rx_init(struct mcu_rx *rx);
 
 /* Take one received byte. Returns 1 when it completes a good frame (then
  * rx->type, rx->len and rx->buf hold it until the next call), 0 while a
- * frame is incomplete or bytes are skipped looking for sync, and
- * IT2_E_CORRUPT when a frame was dropped (bad CRC, or a length over
- * MCU_PROTO_RX_MAX); the receiver then looks for the next sync. */
+ * frame is incomplete, and IT2_E_CORRUPT when a frame was dropped (bad
+ * CRC, a length over MCU_PROTO_RX_MAX, or the first of a run of bytes
+ * that start no frame: a damaged sync); the receiver then looks for the
+ * next sync. */
 int mcu_rx_push(struct mcu_rx *rx, uint8_t byte);
 
 /* Where the encoder sends bytes (the UART, or a buffer in tests). */

@@ -178,40 +178,48 @@ static void test_any_flipped_bit_drops_the_frame_and_a_later_one_gets_through(vo
     n_good = wire_n;
     for (size_t bit = 0; bit < 8 * n_good; bit++) {
         struct mcu_rx rx;
-        int whole = 0;
+        int whole = 0, dropped = 0;
         uint8_t bad[64];
         memcpy(bad, good, n_good);
         bad[bit / 8] ^= (uint8_t)(1u << (bit % 8));
         mcu_rx_init(&rx);
         for (size_t i = 0; i < n_good; i++) {
-            whole += mcu_rx_push(&rx, bad[i]) == 1;
+            int r = mcu_rx_push(&rx, bad[i]);
+            whole += r == 1;
+            dropped += r < 0;
         }
         assert_int_equal(whole, 0);
         for (size_t k = 0; k * n_good < MCU_PROTO_RX_MAX + 4 + 2 * n_good && !whole; k++) {
             for (size_t i = 0; i < n_good; i++) {
-                whole += mcu_rx_push(&rx, good[i]) == 1;
+                int r = mcu_rx_push(&rx, good[i]);
+                whole += r == 1;
+                dropped += r < 0;
             }
         }
         assert_int_equal(whole, 1);
+        assert_true(dropped >= 1); /* the damaged frame was counted */
         assert_int_equal(rx.type, MCU_MSG_CONFIG);
         assert_memory_equal(rx.buf, p, sizeof p);
     }
 }
 
-static void test_bytes_before_the_sync_are_skipped(void **state)
+static void test_bytes_before_the_sync_are_skipped_and_reported_once(void **state)
 {
     const uint8_t junk[] = { 0x00, 0xA5, 0x00, 0x5A, 0xA5, 0xA5 };
     uint8_t p[3] = { 7, 8, 9 };
     struct mcu_rx rx;
-    int whole = 0;
+    int whole = 0, dropped = 0;
     (void)state;
 
     wire_n = 0;
     mcu_tx_frame(wire_putc, MCU_MSG_LOG, p, sizeof p);
     mcu_rx_init(&rx);
     for (size_t i = 0; i < sizeof junk; i++) {
-        assert_int_equal(mcu_rx_push(&rx, junk[i]), 0);
+        int r = mcu_rx_push(&rx, junk[i]);
+        assert_true(r == 0 || r == IT2_E_CORRUPT);
+        dropped += r < 0;
     }
+    assert_int_equal(dropped, 1);
     for (size_t i = 0; i < wire_n; i++) {
         whole += mcu_rx_push(&rx, wire[i]) == 1;
     }
@@ -562,7 +570,7 @@ int main(void)
         cmocka_unit_test_setup(test_command_and_config_round_trip, setup),
         cmocka_unit_test_setup(test_payload_of_the_wrong_length_does_not_decode, setup),
         cmocka_unit_test_setup(test_any_flipped_bit_drops_the_frame_and_a_later_one_gets_through, setup),
-        cmocka_unit_test_setup(test_bytes_before_the_sync_are_skipped, setup),
+        cmocka_unit_test_setup(test_bytes_before_the_sync_are_skipped_and_reported_once, setup),
         cmocka_unit_test_setup(test_a_length_beyond_the_receive_buffer_is_refused_at_once, setup),
         cmocka_unit_test_setup(test_sending_cuts_a_long_payload_to_the_maximum, setup),
         cmocka_unit_test_setup(test_params_load_of_never_stored_flash_is_nodata, setup),
