@@ -10,6 +10,7 @@ declare -A GROUP=(
   [spy]="default-jre-headless default-jdk-headless xvfb imagemagick"
   [mcu]="gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
   [figures]="python3-venv"
+  [viz]="xvfb x11-utils imagemagick default-jre default-jdk-headless python3-tk libtk8.6 fonts-dejavu-core"
 )
 
 want=()

@@ -1,0 +1,88 @@
+# Watching and recording runs (docs/tools.md): lcm-spy with our types, runs
+# recorded into LCM logs and played back, a live window (tools/watch),
+# PNG/GIF renders of a log (tools/render), and their tests.
+#
+# Variables for other fragments:
+#   VIZ_STAMP        order after this to have matplotlib, numpy and pillow
+#                    (tools/viz/requirements.txt) in $(VENV)
+#   LCM_DEFAULT_URL  LCM's own default URL: where spy, watch and replay listen
+#                    or publish unless LCM_URL= says otherwise
+#   RUN_LCM          `--lcm URL` for tools/experiment when the user asked for
+#                    a watchable run (LCM_URL=... or WATCH=1), else empty
+
+VIZ_REQS   := tools/viz/requirements.txt
+VIZ_STAMP  := $(VENV)/.viz.stamp
+VIZ_RECORD := $(HOST)/it2-record
+
+LCM_DEFAULT_URL := udpm://239.255.76.67:7667?ttl=0
+LCM_URL ?=
+VIZ_URL  = $(or $(LCM_URL),$(LCM_DEFAULT_URL))
+RUN_LCM  = $(if $(or $(LCM_URL),$(WATCH)),--lcm '$(VIZ_URL)')
+
+LOG     ?= $(BUILD)/log/run.lcmlog
+SPEED   ?= 1
+LOG_RUN_DIR = $(basename $(LOG)).run
+VIZ_ENV  = IT2_VENV=$(abspath $(VENV)) IT2_LCM_PY=$(abspath $(LCM_PY_DIR)) IT2_BUILD=$(abspath $(HOST))
+
+.PHONY: viz viz-deps spy log replay watch render
+
+viz: $(VIZ_STAMP) $(LCM_PY_STAMP) $(VIZ_RECORD) ## Python packages of watch/render into build/venv, and it2-record
+
+$(VIZ_STAMP): $(VIZ_REQS) $(LCM_STAMP)
+	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input -r $(VIZ_REQS)
+	@$(VENV_PY) -c 'import matplotlib, numpy, PIL' || \
+	  { echo "error: viz.mk: matplotlib/numpy/pillow not importable after pip install" >&2; exit 1; }
+	@touch $@
+
+# tools/log records with this (lcm-logger's file format, an unbounded
+# subscription queue). Host code, C11, linked with the wheel's liblcm.
+$(VIZ_RECORD): tools/viz/record.c $(LCM_STAMP)
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -O2 -g -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L $(LCM_CFLAGS) \
+	  $< -o $@ $(LCM_LIBS)
+
+# Never stops `make test` by itself: the viz tests fail, each with a line
+# saying what is missing, when a package could not be installed.
+viz-deps: deps
+	@tools/deps.sh viz || echo "warning: viz.mk: tools/deps.sh viz failed: the viz tests will fail" >&2
+
+spy: viz-deps ## lcm-spy showing every IT2_* channel decoded (LCM_URL=, default LCM's)
+	@$(MAKE) --no-print-directory lcm-net $(LCM_TYPES_JAR)
+	@IT2_VENV=$(abspath $(VENV)) IT2_TYPES_JAR=$(abspath $(LCM_TYPES_JAR)) tools/spy --lcm '$(VIZ_URL)'
+
+log: deps ## record a run (MAP= ALGO= SEED= EPISODES= NOISE=) into build/log/run.lcmlog (LOG=; WATCH=1 to watch it)
+	@$(MAKE) --no-print-directory host lcm-net $(LCM_PY_STAMP) $(VIZ_RECORD)
+	@$(VIZ_ENV) tools/log --out $(LOG) $(RUN_LCM) -- --map $(MAP) --algo $(ALGO) \
+	  --episodes $(EPISODES) --seed $(SEED) --noise $(NOISE) --out $(LOG_RUN_DIR)
+
+replay: ## play LOG= back on LCM_URL (default LCM's) at SPEED=, for spy and watch
+	@$(MAKE) --no-print-directory lcm-net
+	@$(VIZ_ENV) tools/replay $(LOG) --speed $(SPEED) --lcm '$(VIZ_URL)'
+
+watch: viz-deps ## live window on LCM_URL (default LCM's): map, robot, beams, path (MAP=)
+	@$(MAKE) --no-print-directory lcm-net $(LCM_PY_STAMP)
+	@$(VIZ_ENV) tools/watch --map $(MAP) --lcm '$(VIZ_URL)'
+
+render: ## PNG of the paths and GIF of the eval episode of LOG=, beside it
+	@$(MAKE) --no-print-directory $(VIZ_STAMP) $(LCM_PY_STAMP)
+	@$(VIZ_ENV) tools/render $(LOG) $(if $(filter command line,$(origin MAP)),--map $(MAP)) \
+	  --out $(basename $(LOG)).png --gif $(basename $(LOG)).gif
+
+# The viz suite as one executable for tools/run-tests (CMocka-like summary
+# lines, one per case). The types jar only where a JDK is: without one the
+# spy case fails saying so.
+VIZ_RUNNER   := $(HOST)/tests/viz-tests
+VIZ_TEST_SRC := $(sort $(wildcard tests/viz/*.py) $(wildcard tools/viz/*.py))
+VIZ_JAR_DEP  := $(if $(shell command -v javac 2>/dev/null),$(LCM_TYPES_JAR))
+
+TESTS += $(VIZ_RUNNER)
+test: viz-deps
+
+$(VIZ_RUNNER): $(VIZ_TEST_SRC) $(VIZ_STAMP) $(LCM_PY_STAMP) $(VIZ_RECORD) $(SIM) $(HOST)/it2nav \
+               $(VIZ_JAR_DEP) | lcm-net
+	@mkdir -p $(@D)
+	@printf '%s\n' '#!/bin/sh' \
+	  'IT2_VENV=$(abspath $(VENV)) IT2_LCM_PY=$(abspath $(LCM_PY_DIR)) \' \
+	  'IT2_TYPES_JAR=$(abspath $(LCM_TYPES_JAR)) IT2_BUILD=$(abspath $(HOST)) \' \
+	  '  exec $(abspath $(VENV_PY)) $(abspath tests/viz/run_viz.py) "$$@"' > $@
+	@chmod +x $@
