@@ -14,7 +14,9 @@ FW_STD   := -std=c99 -O2 -g -ffp-contract=off -fno-strict-aliasing
 FW_WARN  := -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshadow \
             -Wstrict-prototypes -Wmissing-prototypes
 FW_INC   := -Ifirmware -Ihal/include
-HOST_CFLAGS := $(FW_STD) $(FW_INC)
+# EXTRA_CFLAGS: -D overrides of it2_config.h for an experimental build.
+EXTRA_CFLAGS ?=
+HOST_CFLAGS := $(FW_STD) $(FW_INC) $(EXTRA_CFLAGS)
 TEST_CFLAGS := -std=c99 -O1 -g -ffp-contract=off -Wall -Wextra -Werror -Ihal/fake \
                -Wno-unused-parameter $(FW_INC) -Itests/unit -Itests/unit/support
 

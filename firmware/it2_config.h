@@ -86,6 +86,11 @@
 #define IT2_K_OBS 0.09f
 #define IT2_R_END 0.3f
 #define IT2_D_SAFE_M 1.0f
+/* 1: the approach term counts progress per metre the speed law allowed
+ * (ours, docs/results.md); 0: per beta dt metres (the spec). */
+#ifndef IT2_REWARD_PER_METRE
+#define IT2_REWARD_PER_METRE 0
+#endif
 
 /* Host builds carry the two baselines; the MCU image sets this to 0 and
  * carries IT2FNN-Q alone (FNN-Q's 1296 rules need 26 KiB of weights). */

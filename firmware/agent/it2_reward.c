@@ -10,10 +10,26 @@ void it2_reward_cfg_default(struct it2_reward_cfg *cfg)
     cfg->d_safe = IT2_D_SAFE_M;
     cfg->beta = IT2_BETA_MPS;
     cfg->dt = IT2_DT_S;
+    cfg->per_metre = IT2_REWARD_PER_METRE;
+}
+
+/* The metres one step may cover: all of beta dt, or what the speed law
+ * allowed at d_min_prev (never below 1 mm, so a stalled robot is not
+ * paid for rounding). */
+static float it2_step_scale(const struct it2_reward_cfg *cfg, float d_min_prev)
+{
+    float full = cfg->beta * cfg->dt;
+    if (!cfg->per_metre) {
+        return full;
+    }
+    float d = d_min_prev < IT2_RANGE_MAX_M ? d_min_prev : IT2_RANGE_MAX_M;
+    float allowed = full * d / IT2_RANGE_MAX_M;
+    return allowed > 0.001f ? allowed : 0.001f;
 }
 
 float it2_reward(const struct it2_reward_cfg *cfg, float d_goal_prev,
-                 float d_goal, float d_min, enum it2_outcome outcome)
+                 float d_goal, float d_min_prev, float d_min,
+                 enum it2_outcome outcome)
 {
     if (outcome == IT2_OUTCOME_GOAL) {
         return cfg->r_end;
@@ -21,7 +37,7 @@ float it2_reward(const struct it2_reward_cfg *cfg, float d_goal_prev,
     if (outcome == IT2_OUTCOME_COLLISION) {
         return -cfg->r_end;
     }
-    float approach = (d_goal_prev - d_goal) / (cfg->beta * cfg->dt);
+    float approach = (d_goal_prev - d_goal) / it2_step_scale(cfg, d_min_prev);
     float near = (cfg->d_safe - d_min) / cfg->d_safe;
     if (near < 0.0f) {
         near = 0.0f;

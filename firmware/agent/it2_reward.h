@@ -2,6 +2,8 @@
 #ifndef IT2_REWARD_H
 #define IT2_REWARD_H
 
+#include <stdint.h>
+
 enum it2_outcome {
     IT2_OUTCOME_NONE = 0,      /* the episode goes on */
     IT2_OUTCOME_GOAL = 1,      /* terminal, +r_end */
@@ -16,14 +18,19 @@ struct it2_reward_cfg {
     float d_safe;   /* metres; closer than this to an obstacle is penalised */
     float beta;     /* speed scale, m/s: normalises the approach term */
     float dt;       /* control period, s */
+    uint8_t per_metre; /* 1: approach per metre the speed law allowed this
+                          step, beta min(d_min_prev, D) / D dt, rather than
+                          per beta dt (docs/results.md, "Reward") */
 };
 
 /* The spec's defaults from it2_config.h. */
 void it2_reward_cfg_default(struct it2_reward_cfg *cfg);
 
 /* Reward of one move: goal distance before and after (metres), the smallest
- * range after the move (metres) and the outcome. */
+ * range before the move (it set the speed) and after it (metres), and the
+ * outcome. */
 float it2_reward(const struct it2_reward_cfg *cfg, float d_goal_prev,
-                 float d_goal, float d_min, enum it2_outcome outcome);
+                 float d_goal, float d_min_prev, float d_min,
+                 enum it2_outcome outcome);
 
 #endif /* IT2_REWARD_H */

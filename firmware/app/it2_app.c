@@ -85,7 +85,8 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
     float d_min = it2_scan_min(f->ranges_m, f->range_max_m);
     enum it2_outcome outcome = continues ? it2_frame_outcome(f) : IT2_OUTCOME_NONE;
     float reward = continues ? it2_reward(&app->cfg.reward, app->d_goal_prev,
-                                          f->goal_dist_m, d_min, outcome)
+                                          f->goal_dist_m, app->d_min_prev,
+                                          d_min, outcome)
                              : 0.0f;
 
     if (outcome != IT2_OUTCOME_NONE) {
@@ -105,6 +106,7 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
     cmd->reward = reward;
     cmd->errors = (int32_t)app->agent.refused;
     app->d_goal_prev = f->goal_dist_m;
+    app->d_min_prev = d_min;
     app->episode = f->episode;
     app->step = f->step;
     return err;

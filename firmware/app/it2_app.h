@@ -24,6 +24,7 @@ struct it2_app {
     struct it2_agent agent;
     struct it2_app_cfg cfg;
     float d_goal_prev;     /* goal distance at the previous frame, metres */
+    float d_min_prev;      /* smallest range at the previous frame, metres */
     int32_t episode;       /* episode of the previous frame */
     int32_t step;          /* step of the previous frame, -1 before any */
     uint32_t bad_frames;   /* frames refused (NaN, negative ranges, ...) */

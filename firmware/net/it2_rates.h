@@ -7,9 +7,15 @@
 #include "net/it2_set.h"
 
 /* Paper's rates: consequent weights, set centres, set spreads. */
+#ifndef IT2_ETA_W
 #define IT2_ETA_W 0.5f
+#endif
+#ifndef IT2_ETA_CENTRE
 #define IT2_ETA_CENTRE 0.2f
+#endif
+#ifndef IT2_ETA_SIGMA
 #define IT2_ETA_SIGMA 0.1f
+#endif
 
 /* Step sizes of theta += eta * e * dQ/dtheta, and the spread floor. */
 struct it2_rates {

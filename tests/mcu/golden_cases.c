@@ -408,7 +408,7 @@ static void group_state_drive(struct golden_sink *s)
         int err = it2_state_from_scan(ranges, IT2_RANGE_MAX_M, angle, x);
         float d_min = it2_scan_min(ranges, IT2_RANGE_MAX_M);
         struct it2_wheels w = it2_drive((unsigned)i % IT2_N_OUT, d_min);
-        float r = it2_reward(&rc, 5.0f, it2_rng_range(&rng, 4.8f, 5.2f), d_min,
+        float r = it2_reward(&rc, 5.0f, it2_rng_range(&rng, 4.8f, 5.2f), 2.5f, d_min,
                              (enum it2_outcome)(i % 4));
         put_fs(s, ranges, IT2_BEAMS);
         put_f(s, angle);

@@ -97,32 +97,53 @@ static void test_reward_approach_pays_and_retreat_costs(void **state)
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
     /* full speed straight at the goal, far from obstacles: +k_goal */
-    assert_float_equal(it2_reward(&c, 5.0f, 4.8f, 3.0f, IT2_OUTCOME_NONE), 0.09f, 1e-6f);
-    assert_float_equal(it2_reward(&c, 4.8f, 5.0f, 3.0f, IT2_OUTCOME_NONE), -0.09f, 1e-6f);
+    assert_float_equal(it2_reward(&c, 5.0f, 4.8f, 5.0f, 3.0f, IT2_OUTCOME_NONE), 0.09f, 1e-6f);
+    assert_float_equal(it2_reward(&c, 4.8f, 5.0f, 5.0f, 3.0f, IT2_OUTCOME_NONE), -0.09f, 1e-6f);
 }
 
 static void test_reward_penalises_closeness_below_d_safe(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
-    assert_float_equal(it2_reward(&c, 5.0f, 5.0f, 0.25f, IT2_OUTCOME_NONE),
+    assert_float_equal(it2_reward(&c, 5.0f, 5.0f, 5.0f, 0.25f, IT2_OUTCOME_NONE),
                        -0.09f * 0.75f, 1e-6f);
-    assert_float_equal(it2_reward(&c, 5.0f, 5.0f, 1.5f, IT2_OUTCOME_NONE), 0.0f, 0.0f);
+    assert_float_equal(it2_reward(&c, 5.0f, 5.0f, 5.0f, 1.5f, IT2_OUTCOME_NONE), 0.0f, 0.0f);
 }
 
 static void test_reward_is_plus_or_minus_r_end_on_terminal_steps(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
-    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 0.1f, IT2_OUTCOME_GOAL), 0.3f, 0.0f);
-    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 0.1f, IT2_OUTCOME_COLLISION), -0.3f, 0.0f);
+    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_GOAL), 0.3f, 0.0f);
+    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_COLLISION), -0.3f, 0.0f);
+}
+
+static void test_reward_per_metre_pays_full_approach_at_any_speed(void **state)
+{
+    struct it2_reward_cfg c;
+    it2_reward_cfg_default(&c);
+    c.per_metre = 1;
+    /* 1 m from an obstacle the speed law allows 0.04 m a step; covering
+     * it straight at the goal earns the whole k_goal. */
+    assert_float_equal(it2_reward(&c, 5.0f, 4.96f, 1.0f, 3.0f, IT2_OUTCOME_NONE), 0.09f, 1e-5f);
+    c.per_metre = 0;
+    assert_float_equal(it2_reward(&c, 5.0f, 4.96f, 1.0f, 3.0f, IT2_OUTCOME_NONE), 0.018f, 1e-6f);
+}
+
+static void test_reward_per_metre_of_a_stalled_robot_stays_finite(void **state)
+{
+    struct it2_reward_cfg c;
+    it2_reward_cfg_default(&c);
+    c.per_metre = 1;
+    float r = it2_reward(&c, 5.0f, 5.0f - 1e-6f, 0.0f, 0.0f, IT2_OUTCOME_NONE);
+    assert_true(isfinite(r) && r > -0.1f && r < 0.0f);
 }
 
 static void test_reward_on_timeout_is_the_shaped_reward(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
-    assert_float_equal(it2_reward(&c, 5.0f, 4.8f, 3.0f, IT2_OUTCOME_TIMEOUT), 0.09f, 1e-6f);
+    assert_float_equal(it2_reward(&c, 5.0f, 4.8f, 5.0f, 3.0f, IT2_OUTCOME_TIMEOUT), 0.09f, 1e-6f);
 }
 
 int main(void)
@@ -137,6 +158,8 @@ int main(void)
         cmocka_unit_test(test_reward_approach_pays_and_retreat_costs),
         cmocka_unit_test(test_reward_penalises_closeness_below_d_safe),
         cmocka_unit_test(test_reward_is_plus_or_minus_r_end_on_terminal_steps),
+        cmocka_unit_test(test_reward_per_metre_pays_full_approach_at_any_speed),
+        cmocka_unit_test(test_reward_per_metre_of_a_stalled_robot_stays_finite),
         cmocka_unit_test(test_reward_on_timeout_is_the_shaped_reward),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -21,6 +21,8 @@ struct run_opts {
     double timeout_s;
     int sarsa;
     int learn;
+    double k_goal, k_obs, r_end, d_safe;   /* reward; < 0 = the default */
+    int per_metre;                          /* approach term; -1 = the default */
 };
 
 static void run_usage(FILE *to)
@@ -29,7 +31,10 @@ static void run_usage(FILE *to)
         "usage: it2nav run [--lcm URL] [--algo it2fnn-q|fnn-q|bp-q] [--seed N]\n"
         "                  [--sarsa] [--no-learn] [--epsilon P] [--timeout S]\n"
         "                  [--params-in FILE] [--params-out FILE]\n"
+        "                  [--k-goal K] [--k-obs K] [--r-end R] [--d-safe M]\n"
         "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
+        "                  [--approach-per-metre | --approach-per-max-step]\n"
+        "  --k-goal, --k-obs, --r-end, --d-safe   reward constants (docs/model.md)\n"
         "  --timeout S   seconds without a frame before the simulator counts as lost (5)\n");
 }
 
@@ -48,13 +53,18 @@ static int parse_number(const char *opt, const char *s, double lo, double hi, do
 static int run_parse(int argc, char **argv, struct run_opts *o)
 {
     double seed = 1.0;
-    *o = (struct run_opts){ NULL, "it2fnn-q", NULL, NULL, 1, 0.85, 5.0, 0, 1 };
+    *o = (struct run_opts){ NULL, "it2fnn-q", NULL, NULL, 1, 0.85, 5.0, 0, 1,
+                            -1.0, -1.0, -1.0, -1.0, -1 };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         int takes = 1, bad = 0;
         if (!strcmp(a, "--sarsa")) {
             o->sarsa = 1, takes = 0;
+        } else if (!strcmp(a, "--approach-per-metre")) {
+            o->per_metre = 1, takes = 0;
+        } else if (!strcmp(a, "--approach-per-max-step")) {
+            o->per_metre = 0, takes = 0;
         } else if (!strcmp(a, "--no-learn")) {
             o->learn = 0, takes = 0;
         } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -74,6 +84,14 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
             bad = parse_number(a, v, 0.0, 4294967295.0, &seed);
         } else if (!strcmp(a, "--epsilon")) {
             bad = parse_number(a, v, 0.0, 1.0, &o->greedy_prob);
+        } else if (!strcmp(a, "--k-goal")) {
+            bad = parse_number(a, v, 0.0, 100.0, &o->k_goal);
+        } else if (!strcmp(a, "--k-obs")) {
+            bad = parse_number(a, v, 0.0, 100.0, &o->k_obs);
+        } else if (!strcmp(a, "--r-end")) {
+            bad = parse_number(a, v, 0.0, 100.0, &o->r_end);
+        } else if (!strcmp(a, "--d-safe")) {
+            bad = parse_number(a, v, 0.01, 5.0, &o->d_safe);
         } else if (!strcmp(a, "--timeout")) {
             bad = parse_number(a, v, 0.001, 86400.0, &o->timeout_s);
         } else {
@@ -108,6 +126,21 @@ static int run_setup(const struct run_opts *o, struct it2_app *app)
     it2_app_cfg_default(&cfg);
     cfg.learn = (uint8_t)o->learn;
     cfg.frame_timeout_ms = (uint32_t)(o->timeout_s * 1000.0);
+    if (o->k_goal >= 0.0) {
+        cfg.reward.k_goal = (float)o->k_goal;
+    }
+    if (o->k_obs >= 0.0) {
+        cfg.reward.k_obs = (float)o->k_obs;
+    }
+    if (o->r_end >= 0.0) {
+        cfg.reward.r_end = (float)o->r_end;
+    }
+    if (o->per_metre >= 0) {
+        cfg.reward.per_metre = (uint8_t)o->per_metre;
+    }
+    if (o->d_safe >= 0.0) {
+        cfg.reward.d_safe = (float)o->d_safe;
+    }
     it2_app_init(app, &agent, &cfg);
     return 0;
 }
