@@ -42,8 +42,9 @@ help: ## list the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | \
 	  awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
 
+# Every group the tests use, in one call: one `apt-get update` at most.
 deps: ## install the Debian packages the tests need (only those missing)
-	@tools/deps.sh test
+	@tools/deps.sh test mcu viz
 
 host: $(FW_LIB) $(HOST)/it2nav ## build the host tree into build/host/
 
