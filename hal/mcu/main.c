@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "app/it2_app.h"
-#include "app/it2_models.h"
+#include "app/it2_setup.h"
 #include "hal.h"
 #include "hal_mcu.h"
 #include "it2_err.h"
@@ -19,30 +19,19 @@ int main(void);
  * it2_models.c's static storage. */
 static struct it2_app app;
 
-/* Bind the network, agent and loop; the temporaries stay in this frame,
- * which is gone before the first control step. */
+/* Bind the network, agent and loop as the host does (it2_app_setup); the
+ * temporaries stay in this frame, gone before the first control step. */
 static __attribute__((noinline)) int setup(const struct mcu_config *cfg)
 {
-    struct it2_model model;
-    struct it2_agent agent;
-    struct it2_agent_cfg acfg;
-    struct it2_app_cfg appcfg;
-
-    int err = it2_models_create("it2fnn-q", cfg->seed, &model);
-    if (err < 0) {
-        return err;
-    }
-    it2_agent_cfg_default(&acfg);
-    acfg.greedy_prob = cfg->greedy_prob;
-    acfg.sarsa = (cfg->flags & MCU_CFG_SARSA) != 0;
-    /* As the host: the exploration stream must not repeat the weights'. */
-    it2_agent_init(&agent, &model, &acfg, cfg->seed ^ 0xa5a5a5a5u);
-    it2_app_cfg_default(&appcfg);
-    appcfg.learn = (cfg->flags & MCU_CFG_LEARN) != 0;
-    appcfg.explore = (cfg->flags & MCU_CFG_EXPLORE) != 0;
-    appcfg.frame_timeout_ms = cfg->frame_timeout_ms;
-    it2_app_init(&app, &agent, &appcfg);
-    return IT2_OK;
+    struct it2_run_cfg run;
+    it2_run_cfg_default(&run);
+    run.seed = cfg->seed;
+    run.greedy_prob = cfg->greedy_prob;
+    run.sarsa = (cfg->flags & MCU_CFG_SARSA) != 0;
+    run.learn = (cfg->flags & MCU_CFG_LEARN) != 0;
+    run.explore = (cfg->flags & MCU_CFG_EXPLORE) != 0;
+    run.frame_timeout_ms = cfg->frame_timeout_ms;
+    return it2_app_setup(&app, &run);
 }
 
 /* The blob buffer lives in this frame only while parameters move, not

@@ -7,6 +7,7 @@
 
 #include "app/it2_app.h"
 #include "app/it2_models.h"
+#include "app/it2_setup.h"
 #include "hal.h"
 #include "hal_host.h"
 #include "it2_err.h"
@@ -110,20 +111,12 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
 
 static int run_setup(const struct run_opts *o, struct it2_app *app)
 {
-    struct it2_model model;
-    if (it2_models_create(o->algo, (uint32_t)o->seed, &model) < 0) {
-        fprintf(stderr, "error: it2nav run: --algo: unknown algorithm '%s'\n", o->algo);
-        return -1;
-    }
-    struct it2_agent_cfg acfg;
-    it2_agent_cfg_default(&acfg);
-    acfg.greedy_prob = (float)o->greedy_prob;
-    acfg.sarsa = (uint8_t)o->sarsa;
-    struct it2_agent agent;
-    /* The exploration stream must not repeat the weight-init stream. */
-    it2_agent_init(&agent, &model, &acfg, (uint32_t)o->seed ^ 0xa5a5a5a5u);
-    struct it2_app_cfg cfg;
-    it2_app_cfg_default(&cfg);
+    struct it2_run_cfg cfg;
+    it2_run_cfg_default(&cfg);
+    cfg.algo = o->algo;
+    cfg.seed = (uint32_t)o->seed;
+    cfg.greedy_prob = (float)o->greedy_prob;
+    cfg.sarsa = (uint8_t)o->sarsa;
     cfg.learn = (uint8_t)o->learn;
     cfg.frame_timeout_ms = (uint32_t)(o->timeout_s * 1000.0);
     if (o->k_goal >= 0.0) {
@@ -135,13 +128,16 @@ static int run_setup(const struct run_opts *o, struct it2_app *app)
     if (o->r_end >= 0.0) {
         cfg.reward.r_end = (float)o->r_end;
     }
-    if (o->per_metre >= 0) {
-        cfg.reward.per_metre = (uint8_t)o->per_metre;
-    }
     if (o->d_safe >= 0.0) {
         cfg.reward.d_safe = (float)o->d_safe;
     }
-    it2_app_init(app, &agent, &cfg);
+    if (o->per_metre >= 0) {
+        cfg.reward.per_metre = (uint8_t)o->per_metre;
+    }
+    if (it2_app_setup(app, &cfg) < 0) {
+        fprintf(stderr, "error: it2nav run: --algo: unknown algorithm '%s'\n", o->algo);
+        return -1;
+    }
     return 0;
 }
 
