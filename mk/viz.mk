@@ -47,30 +47,32 @@ viz-deps: deps
 	@tools/deps.sh viz || echo "warning: viz.mk: tools/deps.sh viz failed: the viz tests will fail" >&2
 
 spy: viz-deps ## lcm-spy showing every IT2_* channel decoded (LCM_URL=, default LCM's)
-	@$(MAKE) --no-print-directory lcm-net $(LCM_TYPES_JAR)
+	@$(MAKE) -s --no-print-directory lcm-net $(LCM_TYPES_JAR)
 	@IT2_VENV=$(abspath $(VENV)) IT2_TYPES_JAR=$(abspath $(LCM_TYPES_JAR)) tools/spy --lcm '$(VIZ_URL)'
 
 log: deps ## record a run (MAP= ALGO= SEED= EPISODES= NOISE=) into build/log/run.lcmlog (LOG=; WATCH=1 to watch it)
-	@$(MAKE) --no-print-directory host lcm-net $(LCM_PY_STAMP) $(VIZ_RECORD)
+	@$(MAKE) -s --no-print-directory host lcm-net $(LCM_PY_STAMP) $(VIZ_RECORD)
 	@$(VIZ_ENV) tools/log --out $(LOG) $(RUN_LCM) -- --map $(MAP) --algo $(ALGO) \
 	  --episodes $(EPISODES) --seed $(SEED) --noise $(NOISE) --out $(LOG_RUN_DIR)
 
 replay: ## play LOG= back on LCM_URL (default LCM's) at SPEED=, for spy and watch
-	@$(MAKE) --no-print-directory lcm-net
+	@$(MAKE) -s --no-print-directory lcm-net
 	@$(VIZ_ENV) tools/replay $(LOG) --speed $(SPEED) --lcm '$(VIZ_URL)'
 
 watch: viz-deps ## live window on LCM_URL (default LCM's): map, robot, beams, path (MAP=)
-	@$(MAKE) --no-print-directory lcm-net $(LCM_PY_STAMP)
+	@$(MAKE) -s --no-print-directory lcm-net $(LCM_PY_STAMP)
 	@$(VIZ_ENV) tools/watch --map $(MAP) --lcm '$(VIZ_URL)'
 
 render: ## PNG of the paths and GIF of the eval episode of LOG=, beside it
-	@$(MAKE) --no-print-directory $(VIZ_STAMP) $(LCM_PY_STAMP)
+	@$(MAKE) -s --no-print-directory $(VIZ_STAMP) $(LCM_PY_STAMP)
 	@$(VIZ_ENV) tools/render $(LOG) $(if $(filter command line,$(origin MAP)),--map $(MAP)) \
 	  --out $(basename $(LOG)).png --gif $(basename $(LOG)).gif
 
 # The viz suite as one executable for tools/run-tests (CMocka-like summary
-# lines, one per case). The types jar only where a JDK is: without one the
-# spy case fails saying so.
+# lines, one per case). What needs a package that may fail to install (the
+# PyPI ones, a JDK for the types jar) is only tried here: without it the
+# runner still runs, and the cases that need it fail saying what is missing,
+# while the rest of `make test` goes on.
 VIZ_RUNNER   := $(HOST)/tests/viz-tests
 VIZ_TEST_SRC := $(sort $(wildcard tests/viz/*.py) $(wildcard tools/viz/*.py))
 VIZ_JAR_DEP  := $(if $(shell command -v javac 2>/dev/null),$(LCM_TYPES_JAR))
@@ -78,8 +80,10 @@ VIZ_JAR_DEP  := $(if $(shell command -v javac 2>/dev/null),$(LCM_TYPES_JAR))
 TESTS += $(VIZ_RUNNER)
 test: viz-deps
 
-$(VIZ_RUNNER): $(VIZ_TEST_SRC) $(VIZ_STAMP) $(LCM_PY_STAMP) $(VIZ_RECORD) $(SIM) $(HOST)/it2nav \
+$(VIZ_RUNNER): $(VIZ_TEST_SRC) $(VIZ_REQS) $(LCM_PY_STAMP) $(VIZ_RECORD) $(SIM) $(HOST)/it2nav \
                $(VIZ_JAR_DEP) | lcm-net
+	@$(MAKE) -s --no-print-directory $(VIZ_STAMP) || \
+	  echo "warning: viz.mk: the viz Python packages did not install: their tests will fail" >&2
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
 	  'IT2_VENV=$(abspath $(VENV)) IT2_LCM_PY=$(abspath $(LCM_PY_DIR)) \' \

@@ -26,7 +26,15 @@ MAP = os.path.join(ROOT, "maps", "default.json")
 DOCS_IMG = os.environ.get("IT2_VIZ_DOCS")   # a folder: keep the screenshots there too
 TMP = tempfile.mkdtemp(prefix="it2-viz-")
 
-from PIL import Image  # noqa: E402
+
+
+def pil_image():
+    try:
+        from PIL import Image
+    except ImportError as e:
+        raise AssertionError("%s: `pip install -r tools/viz/requirements.txt` (make viz) did not"
+                             " install pillow" % e)
+    return Image
 
 
 def need(exe, group="viz"):
@@ -125,7 +133,7 @@ class Display:
             with open(self.errlog.name) as f:
                 xlog = f.read()[-400:]
             raise AssertionError("import failed: %s (Xvfb %s: %s)" % (p.stderr.strip(), state, xlog))
-        return Image.open(path).convert("RGB")
+        return pil_image().open(path).convert("RGB")
 
     def close(self):
         if self.proc.poll() is None:
