@@ -14,8 +14,9 @@ void it2_reward_cfg_default(struct it2_reward_cfg *cfg)
 }
 
 /* The metres one step may cover: all of beta dt, or what the speed law
- * allowed at d_min_prev (never below 1 mm, so a stalled robot is not
- * paid for rounding). */
+ * allowed at d_min_prev, but never less than it allows at d_safe: inside
+ * the safety margin creeping towards the goal earns no more per step than
+ * at its edge, so the robot is not paid to inch along an obstacle. */
 static float it2_step_scale(const struct it2_reward_cfg *cfg, float d_min_prev)
 {
     float full = cfg->beta * cfg->dt;
@@ -23,8 +24,10 @@ static float it2_step_scale(const struct it2_reward_cfg *cfg, float d_min_prev)
         return full;
     }
     float d = d_min_prev < IT2_RANGE_MAX_M ? d_min_prev : IT2_RANGE_MAX_M;
-    float allowed = full * d / IT2_RANGE_MAX_M;
-    return allowed > 0.001f ? allowed : 0.001f;
+    if (d < cfg->d_safe) {
+        d = cfg->d_safe;
+    }
+    return full * d / IT2_RANGE_MAX_M;
 }
 
 float it2_reward(const struct it2_reward_cfg *cfg, float d_goal_prev,

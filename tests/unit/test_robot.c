@@ -118,7 +118,7 @@ static void test_reward_is_plus_or_minus_r_end_on_terminal_steps(void **state)
     assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_COLLISION), -0.3f, 0.0f);
 }
 
-static void test_reward_per_metre_pays_full_approach_at_any_speed(void **state)
+static void test_reward_per_metre_pays_full_approach_at_the_allowed_speed(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
@@ -130,13 +130,18 @@ static void test_reward_per_metre_pays_full_approach_at_any_speed(void **state)
     assert_float_equal(it2_reward(&c, 5.0f, 4.96f, 1.0f, 3.0f, IT2_OUTCOME_NONE), 0.018f, 1e-6f);
 }
 
-static void test_reward_per_metre_of_a_stalled_robot_stays_finite(void **state)
+static void test_reward_per_metre_pays_no_more_inside_d_safe(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
     c.per_metre = 1;
-    float r = it2_reward(&c, 5.0f, 5.0f - 1e-6f, 0.0f, 0.0f, IT2_OUTCOME_NONE);
-    assert_true(isfinite(r) && r > -0.1f && r < 0.0f);
+    /* At 0.1 m the law allows 0.004 m; the pay is per the 0.04 m allowed at
+     * d_safe = 1 m, so creeping 0.004 m earns a tenth of k_goal, less the
+     * obstacle term. */
+    float r = it2_reward(&c, 5.0f, 4.996f, 0.1f, 0.1f, IT2_OUTCOME_NONE);
+    assert_float_equal(r, 0.009f - 0.09f * 0.9f, 1e-5f);
+    float stalled = it2_reward(&c, 5.0f, 5.0f, 0.0f, 0.0f, IT2_OUTCOME_NONE);
+    assert_float_equal(stalled, -0.09f, 1e-7f);
 }
 
 static void test_reward_on_timeout_is_the_shaped_reward(void **state)
@@ -158,8 +163,8 @@ int main(void)
         cmocka_unit_test(test_reward_approach_pays_and_retreat_costs),
         cmocka_unit_test(test_reward_penalises_closeness_below_d_safe),
         cmocka_unit_test(test_reward_is_plus_or_minus_r_end_on_terminal_steps),
-        cmocka_unit_test(test_reward_per_metre_pays_full_approach_at_any_speed),
-        cmocka_unit_test(test_reward_per_metre_of_a_stalled_robot_stays_finite),
+        cmocka_unit_test(test_reward_per_metre_pays_full_approach_at_the_allowed_speed),
+        cmocka_unit_test(test_reward_per_metre_pays_no_more_inside_d_safe),
         cmocka_unit_test(test_reward_on_timeout_is_the_shaped_reward),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
