@@ -9,7 +9,10 @@ RUN_DIR  ?= $(BUILD)/run
 
 .PHONY: run
 
-run: deps ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE=)
+# Installs only what a run needs (not the MCU toolchain the tests use).
+
+run: ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE=)
+	@tools/deps.sh test
 	@$(MAKE) --no-print-directory host lcm-net
 	tools/experiment --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
-	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR)
+	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR) $(RUN_LCM)

@@ -1,15 +1,14 @@
 #!/usr/bin/env bash
 # Install the Debian packages a make target needs, only those missing.
-# Usage: tools/deps.sh GROUP...   (groups: test, sim, spy, mcu, figures)
+# Usage: tools/deps.sh GROUP...   (groups: test, mcu, viz)
+#   test: build and run the host tree;  mcu: Cortex-M4F toolchain and QEMU;
+#   viz: Xvfb, Java and Tk for spy, watch and their tests
 # Quiet and quick when everything is there; one `apt-get update` otherwise.
 set -euo pipefail
 
 declare -A GROUP=(
   [test]="build-essential libcmocka-dev libbox2d-dev nlohmann-json3-dev libglib2.0-dev pkg-config python3-venv iproute2"
-  [sim]="libbox2d-dev nlohmann-json3-dev libglib2.0-dev pkg-config"
-  [spy]="default-jre-headless default-jdk-headless xvfb imagemagick"
   [mcu]="gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
-  [figures]="python3-venv"
   [viz]="xvfb x11-utils imagemagick default-jre default-jdk-headless python3-tk libtk8.6 fonts-dejavu-core"
 )
 
