@@ -18,11 +18,12 @@ import subprocess
 import sys
 import tempfile
 import time
-import traceback
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOLS = os.path.join(ROOT, "tools")
 sys.path.insert(0, TOOLS)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
+import cmocka_runner  # noqa: E402
 from paper import geometry, planner, stats, sweep  # noqa: E402
 
 SMALL_MAP = os.path.join(ROOT, "tests", "paper", "maps", "small.json")
@@ -501,28 +502,8 @@ def test_figures_writes_every_figure_and_table2_and_copies_cited_pngs():
 # ------------------------------------------------------------- runner
 
 def main(argv):
-    chosen = [c for c in CASES if not argv or any(s in c.__name__ for s in argv)]
-    print("[==========] Running %d test(s)." % len(chosen), flush=True)
-    failed = []
-    for c in chosen:
-        print("[ RUN      ] %s" % c.__name__, flush=True)
-        t0 = time.monotonic()
-        try:
-            c()
-        except Exception:
-            traceback.print_exc(file=sys.stdout)
-            failed.append(c.__name__)
-            print("[  FAILED  ] %s" % c.__name__, flush=True)
-        else:
-            print("[       OK ] %s (%.1f s)" % (c.__name__, time.monotonic() - t0), flush=True)
-    shutil.rmtree(TMP, ignore_errors=True)
-    print("[==========] %d test(s) run." % len(chosen))
-    print("[  PASSED  ] %d test(s)." % (len(chosen) - len(failed)))
-    if failed:
-        print("[  FAILED  ] %d test(s), listed below:" % len(failed))
-        for name in failed:
-            print("[  FAILED  ] %s" % name)
-    return 1 if failed else 0
+    return cmocka_runner.main([(c.__name__, c) for c in CASES], argv,
+                              finish=lambda failed: shutil.rmtree(TMP, ignore_errors=True))
 
 
 if __name__ == "__main__":

@@ -5,9 +5,9 @@ Usage (through a suite): SUITE [-j N] [SUBSTRING...]
 import os
 import sys
 import threading
-import time
-import traceback
-from concurrent.futures import ThreadPoolExecutor
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
+import cmocka_runner  # noqa: E402
 
 CASES = []
 # A fresh block of ports per run: two runs of this suite at once (two
@@ -29,40 +29,6 @@ def case(fn):
     return fn
 
 
-def run_case(item):
-    name, fn = item
-    t0 = time.monotonic()
-    try:
-        fn()
-        return name, None, time.monotonic() - t0
-    except Exception:  # a failed case must not stop the others
-        return name, traceback.format_exc(), time.monotonic() - t0
-
-
 def main(argv):
-    jobs = 4
-    if argv[:1] == ["-j"]:
-        jobs, argv = int(argv[1]), argv[2:]
-    cases = [c for c in CASES if not argv or any(a in c[0] for a in argv)]
-    print("[==========] Running %d test(s) (LCM ports from %d)." % (len(cases), PORT_BASE),
-          flush=True)
-    failed = []
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        for name, err, secs in pool.map(run_case, cases):
-            print("[ RUN      ] %s" % name)
-            if err:
-                print(err, end="")
-                print("[  FAILED  ] %s (%.2f s)" % (name, secs))
-                failed.append(name)
-            else:
-                print("[       OK ] %s (%.2f s)" % (name, secs))
-            sys.stdout.flush()
-    print("[==========] %d test(s) run." % len(cases))
-    print("[  PASSED  ] %d test(s)." % (len(cases) - len(failed)))
-    if failed:
-        print("[  FAILED  ] %d test(s), listed below:" % len(failed))
-        for name in failed:
-            print("[  FAILED  ] %s" % name)
-    return 1 if failed else 0
-
-
+    print("(SIL: LCM ports from %d)" % PORT_BASE)
+    return cmocka_runner.main(CASES, argv, jobs=4)

@@ -12,9 +12,10 @@ import shutil
 import subprocess
 import sys
 import time
-import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
+import cmocka_runner  # noqa: E402
 from vizkit import (MAP, TMP, TOOLS, TYPES_JAR, Display, Listener, PortCollision,  # noqa: E402
                     Recorded, colour_count, content_box, experiment, keep, need,
                     private_url, stop, tool)
@@ -381,38 +382,15 @@ def test_spy_lists_every_channel_with_the_types_decoded():
 
 # --- runner -----------------------------------------------------------------
 
-def main(argv):
-    cases = [(n, f) for n, f in CASES if not argv or any(a in n for a in argv)]
-    print("[==========] Running %d test(s)." % len(cases), flush=True)
-    failed = []
-    for name, fn in cases:
-        print("[ RUN      ] %s" % name, flush=True)
-        t0 = time.monotonic()
-        try:
-            try:
-                fn()
-            except PortCollision as e:
-                print("[  RETRY   ] %s: port collision (%s)" % (name, e), flush=True)
-                fn()
-        except Exception as e:  # noqa: BLE001 - every failure is reported as the case's
-            detail = "".join(traceback.format_exception_only(type(e), e)).strip()
-            print("[  ERROR   ] %s: %s" % (name, detail), flush=True)
-            if not isinstance(e, AssertionError):
-                traceback.print_exc()
-            print("[  FAILED  ] %s (%.1f s)" % (name, time.monotonic() - t0), flush=True)
-            failed.append(name)
-        else:
-            print("[       OK ] %s (%.1f s)" % (name, time.monotonic() - t0), flush=True)
-    print("[==========] %d test(s) run." % len(cases))
-    print("[  PASSED  ] %d test(s)." % (len(cases) - len(failed)))
+def _finish(failed):
     if failed:
-        print("[  FAILED  ] %d test(s), listed below:" % len(failed))
-        for name in failed:
-            print("[  FAILED  ] %s" % name)
         print("logs, screenshots and images kept in %s" % TMP)
     else:
         shutil.rmtree(TMP, ignore_errors=True)
-    return 1 if failed else 0
+
+
+def main(argv):
+    return cmocka_runner.main(CASES, argv, retry=(PortCollision,), finish=_finish)
 
 
 if __name__ == "__main__":
