@@ -54,7 +54,7 @@ int run_main(int argc, char** argv)
     }
 
     Robot robot(*world, map.start);
-    RangeSensor sensor(*world, opt.noise, opt.seed);
+    RangeSensor sensor(*world, opt.noise, opt.seed, opt.range_from_centre);
     Link link(opt.lcm_url);
     if (!link.good()) {
         std::fprintf(stderr, "error: it2sim: cannot open LCM provider '%s' (try tools/lcm-net)\n",

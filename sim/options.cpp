@@ -13,6 +13,7 @@ namespace {
 const char kUsage[] =
     "usage: it2sim --map FILE [--lcm URL] [--episodes N] [--seed S] [--noise F]\n"
     "              [--max-steps N] [--realtime] [--peer-timeout S] [--out FILE] [--quiet]\n"
+    "              [--range-origin surface|centre]\n"
     "       it2sim --map FILE --check\n"
     "\n"
     "Box2D simulator for it2nav, in lockstep with a controller over LCM: N training\n"
@@ -23,6 +24,7 @@ const char kUsage[] =
     "  --episodes N      training episodes, >= 0 (default 100)\n"
     "  --seed S          seed of the sensor noise (default 1)\n"
     "  --noise F         multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)\n"
+    "  --range-origin O  ranges measured from the body surface (default) or its centre\n"
     "  --max-steps N     steps per episode before a timeout (default 2000)\n"
     "  --realtime        pace one step per 0.1 s of wall time\n"
     "  --peer-timeout S  give up after S s without a motor command (default 5)\n"
@@ -124,6 +126,13 @@ int parse_options(int argc, char** argv, Options* opt)
                 return usage_error("--noise needs a fraction 0 <= F < 1, got", v ? v : "nothing");
             }
             opt->noise = d;
+        } else if (std::strcmp(a, "--range-origin") == 0) {
+            std::string o;
+            if (!take_string(&o) || (o != "surface" && o != "centre")) {
+                return usage_error("--range-origin needs surface or centre, got",
+                                   o.empty() ? "nothing" : o.c_str());
+            }
+            opt->range_from_centre = o == "centre";
         } else if (std::strcmp(a, "--peer-timeout") == 0) {
             const char* v = value();
             if (!v || !parse_double(v, 0.01, 86400.0, &d)) {

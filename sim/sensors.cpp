@@ -9,8 +9,9 @@ namespace {
 constexpr uint64_t kNoiseStream = 0x6e6f697365ULL;  // "noise"
 }
 
-RangeSensor::RangeSensor(const World& world, double noise, uint64_t seed)
-    : world_(world), noise_(noise), rng_(seed, kNoiseStream)
+RangeSensor::RangeSensor(const World& world, double noise, uint64_t seed, bool from_centre)
+    : world_(world), noise_(noise), origin_(from_centre ? 0.0 : Robot::kRadius),
+      rng_(seed, kNoiseStream)
 {
 }
 
@@ -28,7 +29,7 @@ std::array<float, RangeSensor::kBeams> RangeSensor::read(const Robot& robot)
         const double a = p.theta + beam_angle(i);
         const Point to{p.x + reach * std::cos(a), p.y + reach * std::sin(a)};
         const double f = world_.ray_fraction({p.x, p.y}, to, robot.fixture());
-        double r = std::clamp(f * reach - Robot::kRadius, 0.0, kRange);
+        double r = std::clamp(f * reach - origin_, 0.0, kRange);
         if (noise_ > 0.0) {
             r = std::max(0.0, r * (1.0 + rng_.uniform(-noise_, noise_)));
         }

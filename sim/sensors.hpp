@@ -1,5 +1,6 @@
 // The range sensor: kBeams beams fanned over -90..+90 deg from the heading,
-// cast from the robot's centre and reported from its surface.
+// cast from the robot's centre and reported from its surface (a sonar
+// ring on the body) or, as an option, from the centre (a lidar on top).
 #pragma once
 
 #include <array>
@@ -17,19 +18,21 @@ public:
 
     // noise: fraction F in [0, 1); each range is multiplied by 1 + u with u
     // uniform in [-F, F) from a stream of its own, derived from seed.
-    RangeSensor(const World& world, double noise, uint64_t seed);
+    RangeSensor(const World& world, double noise, uint64_t seed, bool from_centre = false);
 
     // Beam i at -90 + i * 180 / (kBeams - 1) deg from the heading (0 =
     // rightmost), in radians.
     static double beam_angle(int i);
 
-    // Surface distance along each beam: hit distance from the centre minus
-    // Robot::kRadius, clipped to [0, kRange]; then the noise, clipped >= 0.
+    // Distance along each beam: hit distance from the centre, minus
+    // Robot::kRadius unless from_centre, clipped to [0, kRange]; then the
+    // noise, clipped >= 0.
     std::array<float, kBeams> read(const Robot& robot);
 
 private:
     const World& world_;
     double noise_;
+    double origin_;  // metres subtracted from the hit distance
     Rng rng_;
 };
 

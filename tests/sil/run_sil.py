@@ -147,6 +147,21 @@ def test_front_beam_reads_the_wall_distance_minus_the_radius():
 
 
 @case
+def test_range_origin_centre_reads_the_wall_distance_from_the_centre():
+    _, f = first_frame("beams-room.json", ["--range-origin", "centre"])
+    near(f.ranges_m[7], 4.0, 1e-4, "front beam")
+    near(f.ranges_m[0], 2.0, 1e-4, "right beam")
+
+
+@case
+def test_bad_range_origin_is_a_usage_error():
+    from silkit import IT2SIM
+    p = subprocess.run([IT2SIM, "--map", "maps/default.json", "--range-origin", "top"],
+                       capture_output=True, text=True, timeout=10)
+    assert p.returncode == 2 and "--range-origin needs surface or centre" in p.stderr, p.stderr
+
+
+@case
 def test_every_beam_matches_geometry_computed_by_hand():
     for name in ("beams-room.json", "beams-heading.json", "beams-shapes.json"):
         m = load(test_map(name))
