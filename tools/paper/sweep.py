@@ -156,9 +156,10 @@ def _write_atomic(path, text):
 # ---------------------------------------------------------------- running
 
 class Job:
-    def __init__(self, out, map_path, key, algo, noise, seed, episodes, sarsa):
+    def __init__(self, out, map_path, key, algo, noise, seed, episodes, sarsa, extra=()):
         self.map_path, self.key, self.algo = map_path, key, algo
         self.noise, self.seed, self.episodes, self.sarsa = noise, seed, episodes, sarsa
+        self.extra = list(extra)
         self.dir = run_dir(out, key, algo, noise, seed)
 
     def name(self):
@@ -168,7 +169,7 @@ class Job:
         cmd = [EXPERIMENT, "--map", self.map_path, "--algo", self.algo,
                "--episodes", str(self.episodes), "--seed", str(self.seed),
                "--noise", repr(self.noise), "--out", self.dir, "--quiet"]
-        return cmd + (["--sarsa"] if self.sarsa else [])
+        return cmd + (["--sarsa"] if self.sarsa else []) + self.extra
 
 
 def _run_job(job):
@@ -209,7 +210,8 @@ def run_sweep(a, out=sys.stdout):
         if key in keys and keys[key] != path:
             raise UsageError(f"--maps: {keys[key]} and {path} share the name {key}")
         keys[key] = path
-    jobs = [Job(a.out, path, key, algo, noise, seed, a.episodes, a.sarsa)
+    jobs = [Job(a.out, path, key, algo, noise, seed, a.episodes, a.sarsa,
+                getattr(a, "experiment_arg", ()))
             for key, path in sorted(keys.items())
             for algo in sorted(a.algos, key=algo_rank)
             for noise in a.noise
