@@ -55,6 +55,40 @@ static void it2_command_stop(struct hal_command *cmd)
     cmd->action = -1;
 }
 
+/* The network state of a frame; IT2_E_RANGE for one that cannot be
+ * trusted (NaN, infinite or negative ranges, bad D, goal or bearing). */
+static int it2_frame_state(const struct hal_frame *f, float x[IT2_N_IN])
+{
+    int err = it2_state_from_scan(f->ranges_m, f->range_max_m, f->goal_angle_rad, x);
+    if (err == IT2_OK && !(it2_isfinite(f->goal_dist_m) && f->goal_dist_m >= 0.0f)) {
+        err = IT2_E_RANGE;
+    }
+    return err;
+}
+
+/* Choose (and learn from the transition into x), or end the episode. */
+static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
+                       const float x[IT2_N_IN], float reward,
+                       enum it2_outcome outcome, float d_min,
+                       struct hal_command *cmd)
+{
+    int learn = app->cfg.learn && !f->eval;
+    if (outcome != IT2_OUTCOME_NONE) {
+        return it2_agent_end(&app->agent, x, reward,
+                             outcome != IT2_OUTCOME_TIMEOUT, learn);
+    }
+    unsigned a = 0;
+    int explore = app->cfg.explore && !f->eval;
+    int err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);
+    if (err == IT2_OK) {
+        struct it2_wheels w = it2_drive(a, d_min);
+        cmd->left_mps = w.left_mps;
+        cmd->right_mps = w.right_mps;
+        cmd->action = (int32_t)a;
+    }
+    return err;
+}
+
 int it2_app_step(struct it2_app *app, const struct hal_frame *f,
                  struct hal_command *cmd)
 {
@@ -64,10 +98,7 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
     it2_command_stop(cmd);
 
     float x[IT2_N_IN];
-    int err = it2_state_from_scan(f->ranges_m, f->range_max_m, f->goal_angle_rad, x);
-    if (err == IT2_OK && !(it2_isfinite(f->goal_dist_m) && f->goal_dist_m >= 0.0f)) {
-        err = IT2_E_RANGE;
-    }
+    int err = it2_frame_state(f, x);
     if (err < 0) {
         app->bad_frames++;
         app->step = -1;
@@ -76,8 +107,6 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
         return err;
     }
 
-    int learn = app->cfg.learn && !f->eval;
-    int explore = app->cfg.explore && !f->eval;
     int continues = it2_frame_continues(app, f);
     if (!continues) {
         it2_agent_reset(&app->agent);
@@ -88,20 +117,8 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
                                           f->goal_dist_m, app->d_min_prev,
                                           d_min, outcome)
                              : 0.0f;
+    err = it2_app_act(app, f, x, reward, outcome, d_min, cmd);
 
-    if (outcome != IT2_OUTCOME_NONE) {
-        err = it2_agent_end(&app->agent, x, reward,
-                            outcome != IT2_OUTCOME_TIMEOUT, learn);
-    } else {
-        unsigned a = 0;
-        err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);
-        if (err == IT2_OK) {
-            struct it2_wheels w = it2_drive(a, d_min);
-            cmd->left_mps = w.left_mps;
-            cmd->right_mps = w.right_mps;
-            cmd->action = (int32_t)a;
-        }
-    }
     memcpy(cmd->q, app->agent.q, sizeof cmd->q);
     cmd->reward = reward;
     cmd->errors = (int32_t)app->agent.refused;
