@@ -24,7 +24,7 @@ const char kUsage[] =
     "  --episodes N      training episodes, >= 0 (default 100)\n"
     "  --seed S          seed of the sensor noise (default 1)\n"
     "  --noise F         multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)\n"
-    "  --range-origin O  ranges measured from the body surface (default) or its centre\n"
+    "  --range-origin O  ranges measured from the robot's centre (default) or its surface\n"
     "  --max-steps N     steps per episode before a timeout (default 2000)\n"
     "  --realtime        pace one step per 0.1 s of wall time\n"
     "  --peer-timeout S  give up after S s without a motor command (default 5)\n"

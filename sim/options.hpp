@@ -12,7 +12,7 @@ struct Options {
     int episodes = 100;         // training episodes before the greedy one
     uint64_t seed = 1;
     double noise = 0.0;         // fraction, [0, 1)
-    bool range_from_centre = false;  // ranges from the centre, not the surface
+    bool range_from_centre = true;   // ranges from the centre (default), or the surface
     int max_steps = 2000;       // per episode, then a timeout
     bool realtime = false;      // one step per dt of wall time
     double peer_timeout_s = 5.0;

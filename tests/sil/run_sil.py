@@ -130,9 +130,11 @@ def test_episode_reward_sums_the_rewards_answering_frames_1_to_steps():
 
 # --- sensors ------------------------------------------------------------
 
-def first_frame(map_name, args=()):
+def first_frame(map_name, origin="surface"):
+    """The first frame on map_name; the geometry cases measure from the
+    body surface, which keeps a beam's range apart from the centre's."""
     run = run_sim(test_map(map_name), port(), None,
-                  ["--episodes", "0", "--max-steps", "1", "--quiet"] + list(args))
+                  ["--episodes", "0", "--max-steps", "1", "--quiet", "--range-origin", origin])
     no_errors(run)
     return run, run.unique_frames()[0]
 
@@ -148,9 +150,17 @@ def test_front_beam_reads_the_wall_distance_minus_the_radius():
 
 @case
 def test_range_origin_centre_reads_the_wall_distance_from_the_centre():
-    _, f = first_frame("beams-room.json", ["--range-origin", "centre"])
+    _, f = first_frame("beams-room.json", "centre")
     near(f.ranges_m[7], 4.0, 1e-4, "front beam")
     near(f.ranges_m[0], 2.0, 1e-4, "right beam")
+
+
+@case
+def test_ranges_are_measured_from_the_centre_by_default():
+    run = run_sim(test_map("beams-room.json"), port(), None,
+                  ["--episodes", "0", "--max-steps", "1", "--quiet"])
+    no_errors(run)
+    near(run.unique_frames()[0].ranges_m[7], 4.0, 1e-4, "front beam")
 
 
 @case
@@ -203,7 +213,8 @@ def test_noise_stays_within_the_fraction_and_varies():
     m = load(test_map("beams-room.json"))
     want = expected_ranges(m, (6.0, 2.0, 0.0))
     run = run_sim(test_map("beams-room.json"), port(), None,
-                  ["--episodes", "0", "--max-steps", "20", "--noise", "0.05", "--quiet"])
+                  ["--episodes", "0", "--max-steps", "20", "--noise", "0.05", "--quiet",
+                   "--range-origin", "surface"])
     no_errors(run)
     frames = run.unique_frames()[:-1]  # the robot stands still: same true ranges
     ratios = [f.ranges_m[i] / want[i] for f in frames for i in range(BEAMS)]

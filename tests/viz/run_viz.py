@@ -289,7 +289,9 @@ def test_watch_window_shows_map_robot_beams_and_path_of_a_live_run():
     poses = int(out.split("watch: ")[1].split()[0])
     # every frame comes with a pose; a busy machine may drop some for the watch
     assert poses >= frames // 2, "heard %d poses of %d frames" % (poses, frames)
-    for what, colour, least in (("obstacles", P.OBSTACLE, 20000), ("goal", P.GOAL, 800),
+    # The goal disc (r 0.3 m) may have the robot (r 0.2 m) standing on it,
+    # which hides up to 44 % of it.
+    for what, colour, least in (("obstacles", P.OBSTACLE, 20000), ("goal", P.GOAL, 500),
                                 ("robot", P.ROBOT, 150), ("eval path", P.EVAL, 100),
                                 ("earlier paths", P.TRAIL, 200), ("beams", P.BEAM_HIT, 30)):
         n = colour_count(img, colour, 10)
