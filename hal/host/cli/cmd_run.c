@@ -14,16 +14,10 @@
 
 struct run_opts {
     const char *lcm_url;
-    const char *algo;
     const char *params_in;
     const char *params_out;
-    unsigned long seed;
-    double greedy_prob;
     double timeout_s;
-    int sarsa;
-    int learn;
-    double k_goal, k_obs, r_end, d_safe;   /* reward; < 0 = the default */
-    int per_metre;                          /* approach term; -1 = the default */
+    struct it2_run_cfg run;   /* what the firmware is given */
 };
 
 static void run_usage(FILE *to)
@@ -33,8 +27,8 @@ static void run_usage(FILE *to)
         "                  [--sarsa] [--no-learn] [--epsilon P] [--timeout S]\n"
         "                  [--params-in FILE] [--params-out FILE]\n"
         "                  [--k-goal K] [--k-obs K] [--r-end R] [--d-safe M]\n"
-        "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
         "                  [--approach-per-metre | --approach-per-max-step]\n"
+        "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
         "  --k-goal, --k-obs, --r-end, --d-safe   reward constants (docs/model.md)\n"
         "  --timeout S   seconds without a frame before the simulator counts as lost (5)\n");
 }
@@ -51,23 +45,34 @@ static int parse_number(const char *opt, const char *s, double lo, double hi, do
     return 0;
 }
 
+static int parse_float(const char *opt, const char *s, double lo, double hi, float *out)
+{
+    double v;
+    if (parse_number(opt, s, lo, hi, &v) < 0) {
+        return -1;
+    }
+    *out = (float)v;
+    return 0;
+}
+
 static int run_parse(int argc, char **argv, struct run_opts *o)
 {
     double seed = 1.0;
-    *o = (struct run_opts){ NULL, "it2fnn-q", NULL, NULL, 1, 0.85, 5.0, 0, 1,
-                            -1.0, -1.0, -1.0, -1.0, -1 };
+    struct it2_run_cfg *r = &o->run;
+    *o = (struct run_opts){ NULL, NULL, NULL, 5.0, { 0 } };
+    it2_run_cfg_default(r);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         int takes = 1, bad = 0;
         if (!strcmp(a, "--sarsa")) {
-            o->sarsa = 1, takes = 0;
+            r->sarsa = 1, takes = 0;
         } else if (!strcmp(a, "--approach-per-metre")) {
-            o->per_metre = 1, takes = 0;
+            r->reward.per_metre = 1, takes = 0;
         } else if (!strcmp(a, "--approach-per-max-step")) {
-            o->per_metre = 0, takes = 0;
+            r->reward.per_metre = 0, takes = 0;
         } else if (!strcmp(a, "--no-learn")) {
-            o->learn = 0, takes = 0;
+            r->learn = 0, takes = 0;
         } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             run_usage(stdout);
             exit(0);
@@ -76,7 +81,7 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
         } else if (!strcmp(a, "--lcm")) {
             o->lcm_url = v;
         } else if (!strcmp(a, "--algo")) {
-            o->algo = v;
+            r->algo = v;
         } else if (!strcmp(a, "--params-in")) {
             o->params_in = v;
         } else if (!strcmp(a, "--params-out")) {
@@ -84,15 +89,15 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
         } else if (!strcmp(a, "--seed")) {
             bad = parse_number(a, v, 0.0, 4294967295.0, &seed);
         } else if (!strcmp(a, "--epsilon")) {
-            bad = parse_number(a, v, 0.0, 1.0, &o->greedy_prob);
+            bad = parse_float(a, v, 0.0, 1.0, &r->greedy_prob);
         } else if (!strcmp(a, "--k-goal")) {
-            bad = parse_number(a, v, 0.0, 100.0, &o->k_goal);
+            bad = parse_float(a, v, 0.0, 100.0, &r->reward.k_goal);
         } else if (!strcmp(a, "--k-obs")) {
-            bad = parse_number(a, v, 0.0, 100.0, &o->k_obs);
+            bad = parse_float(a, v, 0.0, 100.0, &r->reward.k_obs);
         } else if (!strcmp(a, "--r-end")) {
-            bad = parse_number(a, v, 0.0, 100.0, &o->r_end);
+            bad = parse_float(a, v, 0.0, 100.0, &r->reward.r_end);
         } else if (!strcmp(a, "--d-safe")) {
-            bad = parse_number(a, v, 0.01, 5.0, &o->d_safe);
+            bad = parse_float(a, v, 0.01, 5.0, &r->reward.d_safe);
         } else if (!strcmp(a, "--timeout")) {
             bad = parse_number(a, v, 0.001, 86400.0, &o->timeout_s);
         } else {
@@ -105,39 +110,8 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
         }
         i += takes;
     }
-    o->seed = (unsigned long)seed;
-    return 0;
-}
-
-static int run_setup(const struct run_opts *o, struct it2_app *app)
-{
-    struct it2_run_cfg cfg;
-    it2_run_cfg_default(&cfg);
-    cfg.algo = o->algo;
-    cfg.seed = (uint32_t)o->seed;
-    cfg.greedy_prob = (float)o->greedy_prob;
-    cfg.sarsa = (uint8_t)o->sarsa;
-    cfg.learn = (uint8_t)o->learn;
-    cfg.frame_timeout_ms = (uint32_t)(o->timeout_s * 1000.0);
-    if (o->k_goal >= 0.0) {
-        cfg.reward.k_goal = (float)o->k_goal;
-    }
-    if (o->k_obs >= 0.0) {
-        cfg.reward.k_obs = (float)o->k_obs;
-    }
-    if (o->r_end >= 0.0) {
-        cfg.reward.r_end = (float)o->r_end;
-    }
-    if (o->d_safe >= 0.0) {
-        cfg.reward.d_safe = (float)o->d_safe;
-    }
-    if (o->per_metre >= 0) {
-        cfg.reward.per_metre = (uint8_t)o->per_metre;
-    }
-    if (it2_app_setup(app, &cfg) < 0) {
-        fprintf(stderr, "error: it2nav run: --algo: unknown algorithm '%s'\n", o->algo);
-        return -1;
-    }
+    r->seed = (uint32_t)seed;
+    r->frame_timeout_ms = (uint32_t)(o->timeout_s * 1000.0);
     return 0;
 }
 
@@ -163,7 +137,8 @@ int cmd_run(int argc, char **argv)
     if (run_parse(argc, argv, &o) < 0) {
         return 2;
     }
-    if (run_setup(&o, &app) < 0) {
+    if (it2_app_setup(&app, &o.run) < 0) {
+        fprintf(stderr, "error: it2nav run: --algo: unknown algorithm '%s'\n", o.run.algo);
         return 2;
     }
     if (o.params_in && run_params(&app, o.params_in, 0) < 0) {
