@@ -77,15 +77,36 @@
 #define IT2_WHEEL_BASE_M 0.4f      /* differential drive track, metres */
 #define IT2_ACTION_DEG {30.0f, 15.0f, 0.0f, -15.0f, -30.0f} /* heading change per step, left positive */
 
+/* Initial sets from expertise (spec "IT2FNN", in normalised input units),
+ * {m1, m2, sigma} each: distance / D danger, moderate, safe; goal angle / pi
+ * negative, zero, positive. Overridable for experiments (docs/results.md). */
+#ifndef IT2_SETS_DISTANCE
+#define IT2_SETS_DISTANCE \
+    {{0.00f, 0.08f, 0.12f}, {0.30f, 0.40f, 0.15f}, {0.85f, 1.00f, 0.20f}}
+#endif
+#ifndef IT2_SETS_GOAL
+#define IT2_SETS_GOAL \
+    {{-0.55f, -0.45f, 0.25f}, {-0.05f, 0.05f, 0.20f}, {0.45f, 0.55f, 0.25f}}
+#endif
+
 /* Learning defaults (paper: gamma 0.9, greedy with probability 0.85). */
 #define IT2_GAMMA 0.9f
 #define IT2_GREEDY_PROB 0.85f
+/* Learning-rate schedule (ours, docs/results.md): after k learning episodes
+ * every rate is the paper's times 1 / (1 + k / IT2_RATE_DECAY_EPISODES);
+ * 0 keeps the paper's rates constant. */
+#ifndef IT2_RATE_DECAY_EPISODES
+#define IT2_RATE_DECAY_EPISODES 10.0f
+#endif
 
-/* Reward defaults (spec "Reward": 0.3, 0.3, 1 scaled by 0.3). */
+/* Reward defaults (spec "Reward": 0.3, 0.3, 1 scaled by 0.3), except
+ * d_safe: 0.5 m, not the spec's 1 m (docs/results.md, 30-seed sweeps). The
+ * collision penalty is the goal reward unless set apart. */
 #define IT2_K_GOAL 0.09f
 #define IT2_K_OBS 0.09f
 #define IT2_R_END 0.3f
-#define IT2_D_SAFE_M 1.0f
+#define IT2_R_COLLISION 0.3f
+#define IT2_D_SAFE_M 0.5f
 /* 1: the approach term counts progress per metre the speed law allowed
  * (ours, docs/results.md); 0: per beta dt metres (the spec). */
 #ifndef IT2_REWARD_PER_METRE

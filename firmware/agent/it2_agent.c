@@ -10,6 +10,7 @@ void it2_agent_cfg_default(struct it2_agent_cfg *cfg)
     cfg->gamma = IT2_GAMMA;
     cfg->greedy_prob = IT2_GREEDY_PROB;
     cfg->sarsa = 0;
+    cfg->rate_decay = IT2_RATE_DECAY_EPISODES;
 }
 
 void it2_agent_init(struct it2_agent *ag, const struct it2_model *model,
@@ -64,6 +65,19 @@ int it2_agent_step(struct it2_agent *ag, const float x[IT2_N_IN],
     return IT2_OK;
 }
 
+/* Rates that fall as 1/k satisfy the conditions under which Q-learning
+ * settles (sum infinite, sum of squares finite); with constant rates the
+ * greedy policy after any episode is a fresh draw from the last few
+ * episodes' updates (docs/results.md, "Learning-rate schedule"). */
+static void it2_agent_schedule(struct it2_agent *ag)
+{
+    ag->episodes++;
+    if (ag->cfg.rate_decay > 0.0f) {
+        float k = (float)ag->episodes;
+        ag->model.scale_rates(ag->model.net, 1.0f / (1.0f + k / ag->cfg.rate_decay));
+    }
+}
+
 int it2_agent_end(struct it2_agent *ag, const float x[IT2_N_IN], float reward,
                   int terminal, int learn)
 {
@@ -76,6 +90,9 @@ int it2_agent_end(struct it2_agent *ag, const float x[IT2_N_IN], float reward,
             target += ag->cfg.gamma * it2_max_q(ag->q);
         }
         it2_agent_learn(ag, target);
+    }
+    if (learn) {
+        it2_agent_schedule(ag);
     }
     ag->has_prev = 0;
     return err;

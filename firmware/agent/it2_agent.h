@@ -13,9 +13,13 @@ struct it2_agent_cfg {
     float gamma;        /* discount, 0..1 (paper 0.9) */
     float greedy_prob;  /* probability of the greedy action, 0..1 (paper 0.85) */
     uint8_t sarsa;      /* 1: bootstrap from the action taken next (SARSA) */
+    float rate_decay;   /* episodes: after k learning episodes the rates are
+                           1 / (1 + k / rate_decay) of the network's; 0:
+                           constant rates (the paper) */
 };
 
-/* Defaults from it2_config.h: gamma 0.9, greedy 0.85, Q-learning. */
+/* Defaults from it2_config.h: gamma 0.9, greedy 0.85, Q-learning, rate
+ * decay IT2_RATE_DECAY_EPISODES. */
 void it2_agent_cfg_default(struct it2_agent_cfg *cfg);
 
 struct it2_agent {
@@ -29,6 +33,7 @@ struct it2_agent {
     float td_error;                /* TD error of the last update */
     uint32_t updates;              /* gradient steps taken */
     uint32_t refused;              /* steps the model refused (non-finite) */
+    uint32_t episodes;             /* episodes ended while learning */
 };
 
 /* Bind the agent to a model; seed its exploration stream. */
@@ -49,7 +54,8 @@ int it2_agent_step(struct it2_agent *ag, const float x[IT2_N_IN],
 
 /* The episode ended in state x with `reward`. terminal (goal, collision):
  * target = reward; otherwise (timeout) bootstrap from x. Clears the
- * pending transition. Returns IT2_OK or the forward pass's error. */
+ * pending transition; a learning episode counts towards the rate
+ * schedule. Returns IT2_OK or the forward pass's error. */
 int it2_agent_end(struct it2_agent *ag, const float x[IT2_N_IN], float reward,
                   int terminal, int learn);
 

@@ -24,6 +24,11 @@ struct it2_model {
      * the call returns IT2_E_RANGE. */
     int (*update)(void *net, const float x[IT2_N_IN], unsigned a,
                   float target, float *td_error);
+
+    /* Set every learning rate to `scale` (in (0, 1]) times the network's
+     * default. The agent's schedule calls it between episodes, never in
+     * the control step. */
+    void (*scale_rates)(void *net, float scale);
 };
 
 #endif /* IT2_MODEL_H */

@@ -7,6 +7,7 @@ void it2_reward_cfg_default(struct it2_reward_cfg *cfg)
     cfg->k_goal = IT2_K_GOAL;
     cfg->k_obs = IT2_K_OBS;
     cfg->r_end = IT2_R_END;
+    cfg->r_collision = IT2_R_COLLISION;
     cfg->d_safe = IT2_D_SAFE_M;
     cfg->beta = IT2_BETA_MPS;
     cfg->dt = IT2_DT_S;
@@ -38,7 +39,7 @@ float it2_reward(const struct it2_reward_cfg *cfg, float d_goal_prev,
         return cfg->r_end;
     }
     if (outcome == IT2_OUTCOME_COLLISION) {
-        return -cfg->r_end;
+        return -cfg->r_collision;
     }
     float approach = (d_goal_prev - d_goal) / it2_step_scale(cfg, d_min_prev);
     float near = (cfg->d_safe - d_min) / cfg->d_safe;

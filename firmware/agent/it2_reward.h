@@ -7,14 +7,15 @@
 enum it2_outcome {
     IT2_OUTCOME_NONE = 0,      /* the episode goes on */
     IT2_OUTCOME_GOAL = 1,      /* terminal, +r_end */
-    IT2_OUTCOME_COLLISION = 2, /* terminal, -r_end */
+    IT2_OUTCOME_COLLISION = 2, /* terminal, -r_collision */
     IT2_OUTCOME_TIMEOUT = 3,   /* step limit: shaped reward, not terminal */
 };
 
 struct it2_reward_cfg {
     float k_goal;   /* weight of the approach term, per (beta dt) metres */
     float k_obs;    /* weight of the obstacle term at d_min = 0 */
-    float r_end;    /* terminal reward magnitude */
+    float r_end;    /* terminal reward at the goal */
+    float r_collision; /* terminal penalty of a collision (magnitude) */
     float d_safe;   /* metres; closer than this to an obstacle is penalised */
     float beta;     /* speed scale, m/s: normalises the approach term */
     float dt;       /* control period, s */

@@ -14,6 +14,7 @@ void it2_run_cfg_default(struct it2_run_cfg *cfg)
     cfg->seed = 1u;
     cfg->greedy_prob = IT2_GREEDY_PROB;
     cfg->sarsa = 0;
+    cfg->rate_decay = IT2_RATE_DECAY_EPISODES;
     cfg->learn = app.learn;
     cfg->explore = app.explore;
     cfg->frame_timeout_ms = app.frame_timeout_ms;
@@ -23,7 +24,7 @@ void it2_run_cfg_default(struct it2_run_cfg *cfg)
 int it2_app_setup(struct it2_app *app, const struct it2_run_cfg *cfg)
 {
     if (!(cfg->greedy_prob >= 0.0f && cfg->greedy_prob <= 1.0f) ||
-        cfg->frame_timeout_ms == 0u) {
+        !(cfg->rate_decay >= 0.0f) || cfg->frame_timeout_ms == 0u) {
         return IT2_E_INVAL;
     }
     struct it2_model model;
@@ -35,6 +36,7 @@ int it2_app_setup(struct it2_app *app, const struct it2_run_cfg *cfg)
     it2_agent_cfg_default(&acfg);
     acfg.greedy_prob = cfg->greedy_prob;
     acfg.sarsa = cfg->sarsa;
+    acfg.rate_decay = cfg->rate_decay;
     struct it2_agent agent;
     it2_agent_init(&agent, &model, &acfg, cfg->seed ^ IT2_EXPLORE_SEED_MIX);
     struct it2_app_cfg appcfg;

@@ -13,6 +13,7 @@ struct it2_run_cfg {
     uint32_t seed;               /* initial weights and exploration */
     float greedy_prob;           /* paper's epsilon, 0..1 */
     uint8_t sarsa;               /* 1: SARSA, 0: Q-learning */
+    float rate_decay;            /* learning-rate schedule, episodes (0: constant) */
     uint8_t learn;               /* 1: learn in training episodes */
     uint8_t explore;             /* 1: epsilon-greedy in training episodes */
     uint32_t frame_timeout_ms;   /* peer lost after this long */

@@ -276,12 +276,18 @@ static int model_update(void *net, const float x[IT2_N_IN], unsigned a,
     return fnn_update(net, x, a, target, td_error);
 }
 
+static void model_scale_rates(void *net, float scale)
+{
+    ((struct fnn *)net)->rates = it2_rates_scaled(scale);
+}
+
 void fnn_model(struct fnn *net, struct it2_model *model)
 {
     model->name = "fnn-q";
     model->net = net;
     model->forward = model_forward;
     model->update = model_update;
+    model->scale_rates = model_scale_rates;
     model->params = &net->p;
     model->params_size = sizeof net->p;
     model->kind = IT2_BLOB_FNN;

@@ -29,4 +29,14 @@ struct it2_rates {
 #define IT2_RATES_DEFAULT                                               \
     { IT2_ETA_W, IT2_ETA_CENTRE, IT2_ETA_SIGMA, IT2_SIGMA_FLOOR }
 
+/* The spec's rates times scale (the floor is not a rate: it stays). */
+static inline struct it2_rates it2_rates_scaled(float scale)
+{
+    struct it2_rates r = IT2_RATES_DEFAULT;
+    r.w *= scale;
+    r.centre *= scale;
+    r.sigma *= scale;
+    return r;
+}
+
 #endif /* IT2_RATES_H */

@@ -2,16 +2,14 @@
 #include <stddef.h>
 
 #include "common/it2_math.h"
+#include "it2_config.h"
 #include "net/it2_set.h"
 
 void it2_set_expert(int goal, unsigned j, struct it2_set *s)
 {
     static const struct it2_set expert[2][IT2_EXPERT_SETS] = {
-        /* distance / D: danger, moderate, safe */
-        {{0.00f, 0.08f, 0.12f}, {0.30f, 0.40f, 0.15f}, {0.85f, 1.00f, 0.20f}},
-        /* goal angle / pi: negative, zero, positive */
-        {{-0.55f, -0.45f, 0.25f}, {-0.05f, 0.05f, 0.20f},
-         {0.45f, 0.55f, 0.25f}},
+        IT2_SETS_DISTANCE,
+        IT2_SETS_GOAL,
     };
 
     *s = expert[goal != 0][j];

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Processor in the loop, as a test (two tests for tools/run-tests): the
 # firmware in QEMU and the host controller, each against the simulator on
-# tests/mcu/maps/pil-room.json (seed 7, 3 training episodes and the greedy
-# one: 882 steps with goals and a collision), give the same episodes and
+# tests/mcu/maps/pil-room.json (seed 3, 3 training episodes and the greedy
+# one: 683 steps, a collision, then goals), give the same episodes and
 # the same greedy run; and still do with line faults injected on the UART
 # (a bit flipped in every 60th frame, every 60th command lost), which the
 # firmware must drop, count and recover from through the repeats.
@@ -33,13 +33,13 @@ PY
 }
 
 echo "[==========] Running 2 test(s)."
-if ! tools/experiment --map "$map" --algo it2fnn-q --episodes 3 --seed 7 --out "$out/sil" --quiet; then
+if ! tools/experiment --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet; then
   echo "error: the host run failed" >&2; exit 1
 fi
 check mcu_run_equals_host_run \
-  env "$@" --map "$map" --episodes 3 --seed 7 --out "$out/pil" --quiet --compare "$out/sil/result.json"
+  env "$@" --map "$map" --episodes 3 --seed 3 --out "$out/pil" --quiet --compare "$out/sil/result.json"
 faulty_run() {
-  env "$@" --map "$map" --episodes 3 --seed 7 --out "$out/faults" --quiet \
+  env "$@" --map "$map" --episodes 3 --seed 3 --out "$out/faults" --quiet \
     --corrupt-every 60 --compare "$out/sil/result.json" && faults_counted
 }
 check mcu_run_with_line_faults_equals_host_run faulty_run "$@"

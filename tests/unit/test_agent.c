@@ -14,15 +14,32 @@
 static const float x0[IT2_N_IN] = {0.5f, 0.2f, 0.9f, -0.3f};
 static const float x1[IT2_N_IN] = {0.4f, 0.3f, 0.8f, 0.1f};
 
-static void agent_with(struct it2_agent *ag, struct stub_model *m,
-                       const float b[IT2_N_OUT], int sarsa)
+static void agent_decaying(struct it2_agent *ag, struct stub_model *m,
+                           const float b[IT2_N_OUT], int sarsa, float decay)
 {
     struct it2_model model;
     struct it2_agent_cfg cfg;
     stub_model_init(m, b, &model);
     it2_agent_cfg_default(&cfg);
     cfg.sarsa = (uint8_t)sarsa;
+    cfg.rate_decay = decay;
     it2_agent_init(ag, &model, &cfg, 1234u);
+}
+
+static void agent_with(struct it2_agent *ag, struct stub_model *m,
+                       const float b[IT2_N_OUT], int sarsa)
+{
+    agent_decaying(ag, m, b, sarsa, IT2_RATE_DECAY_EPISODES);
+}
+
+/* n episodes of two steps each, learning or not. */
+static void run_episodes(struct it2_agent *ag, int n, int learn)
+{
+    unsigned a;
+    for (int i = 0; i < n; i++) {
+        it2_agent_step(ag, x0, 0.0f, learn, 1, &a);
+        it2_agent_end(ag, x1, 0.3f, 1, learn);
+    }
 }
 
 static void test_greedy_picks_the_largest_q(void **state)
@@ -200,6 +217,39 @@ static void test_refused_update_is_counted_and_the_robot_goes_on(void **state)
     assert_int_equal(ag.updates, 0);
 }
 
+static void test_rates_fall_as_one_over_one_plus_episodes_over_decay(void **state)
+{
+    struct it2_agent ag;
+    struct stub_model m;
+    agent_decaying(&ag, &m, NULL, 0, 10.0f);
+    run_episodes(&ag, 5, 1);
+    assert_int_equal(ag.episodes, 5);
+    assert_int_equal(m.n_scales, 5);
+    assert_float_equal(m.last_scale, 1.0f / 1.5f, 1e-7f);
+    run_episodes(&ag, 25, 1);
+    assert_float_equal(m.last_scale, 1.0f / 4.0f, 1e-7f);
+}
+
+static void test_zero_decay_keeps_the_rates_constant(void **state)
+{
+    struct it2_agent ag;
+    struct stub_model m;
+    agent_decaying(&ag, &m, NULL, 0, 0.0f);
+    run_episodes(&ag, 7, 1);
+    assert_int_equal(ag.episodes, 7);
+    assert_int_equal(m.n_scales, 0);
+}
+
+static void test_episodes_without_learning_do_not_advance_the_schedule(void **state)
+{
+    struct it2_agent ag;
+    struct stub_model m;
+    agent_decaying(&ag, &m, NULL, 0, 10.0f);
+    run_episodes(&ag, 3, 0);
+    assert_int_equal(ag.episodes, 0);
+    assert_int_equal(m.n_scales, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -216,6 +266,9 @@ int main(void)
         cmocka_unit_test(test_no_update_when_learning_is_off),
         cmocka_unit_test(test_update_reduces_the_td_error_of_its_transition),
         cmocka_unit_test(test_refused_update_is_counted_and_the_robot_goes_on),
+        cmocka_unit_test(test_rates_fall_as_one_over_one_plus_episodes_over_decay),
+        cmocka_unit_test(test_zero_decay_keeps_the_rates_constant),
+        cmocka_unit_test(test_episodes_without_learning_do_not_advance_the_schedule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

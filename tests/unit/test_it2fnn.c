@@ -590,6 +590,27 @@ static void test_model_binding_calls_the_network(void **state)
     assert_true(e == 0.5f && q_of(x, 1) > q[1]);
 }
 
+static void test_scaled_rates_take_a_proportionally_smaller_step(void **state)
+{
+    struct it2_model m;
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, e;
+    init(22u);
+    it2fnn_model(&net, &m);
+    struct it2fnn_params before = net.p;
+    assert_int_equal(m.update(m.net, x, 2, 1.0f, &e), IT2_OK);
+    struct it2fnn_params full = net.p;
+    net.p = before;
+    m.scale_rates(m.net, 0.25f);
+    assert_float_equal(net.rates.w, 0.25f * IT2_ETA_W, 0.0f);
+    assert_float_equal(net.rates.sigma_min, IT2_SIGMA_FLOOR, 0.0f);
+    assert_int_equal(m.update(m.net, x, 2, 1.0f, &e), IT2_OK);
+    for (unsigned r = 0; r < IT2_RULES; r++) {
+        float d_full = full.w[2][r] - before.w[2][r];
+        float d_quarter = net.p.w[2][r] - before.w[2][r];
+        assert_float_equal(d_quarter, 0.25f * d_full, 1e-6f * fabsf(d_full) + 1e-9f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -615,6 +636,7 @@ int main(void)
         cmocka_unit_test(test_input_outside_every_set_reports_no_firing),
         cmocka_unit_test(test_output_index_out_of_range_is_invalid),
         cmocka_unit_test(test_model_binding_calls_the_network),
+        cmocka_unit_test(test_scaled_rates_take_a_proportionally_smaller_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -105,17 +105,29 @@ static void test_reward_penalises_closeness_below_d_safe(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
+    c.d_safe = 1.0f;
     assert_float_equal(it2_reward(&c, 5.0f, 5.0f, 5.0f, 0.25f, IT2_OUTCOME_NONE),
                        -0.09f * 0.75f, 1e-6f);
     assert_float_equal(it2_reward(&c, 5.0f, 5.0f, 5.0f, 1.5f, IT2_OUTCOME_NONE), 0.0f, 0.0f);
 }
 
-static void test_reward_is_plus_or_minus_r_end_on_terminal_steps(void **state)
+static void test_reward_is_r_end_at_the_goal_and_minus_r_collision_on_contact(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
+    c.r_end = 0.3f;
+    c.r_collision = 1.5f;
     assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_GOAL), 0.3f, 0.0f);
-    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_COLLISION), -0.3f, 0.0f);
+    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_COLLISION), -1.5f, 0.0f);
+}
+
+static void test_reward_defaults_are_the_configured_terminal_values(void **state)
+{
+    struct it2_reward_cfg c;
+    it2_reward_cfg_default(&c);
+    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_GOAL), IT2_R_END, 0.0f);
+    assert_float_equal(it2_reward(&c, 1.0f, 0.2f, 5.0f, 0.1f, IT2_OUTCOME_COLLISION),
+                       -IT2_R_COLLISION, 0.0f);
 }
 
 static void test_reward_per_metre_pays_full_approach_at_the_allowed_speed(void **state)
@@ -134,6 +146,7 @@ static void test_reward_per_metre_pays_no_more_inside_d_safe(void **state)
 {
     struct it2_reward_cfg c;
     it2_reward_cfg_default(&c);
+    c.d_safe = 1.0f;
     c.per_metre = 1;
     /* At 0.1 m the law allows 0.004 m; the pay is per the 0.04 m allowed at
      * d_safe = 1 m, so creeping 0.004 m earns a tenth of k_goal, less the
@@ -162,7 +175,8 @@ int main(void)
         cmocka_unit_test(test_action_turns_its_angle_in_one_period),
         cmocka_unit_test(test_reward_approach_pays_and_retreat_costs),
         cmocka_unit_test(test_reward_penalises_closeness_below_d_safe),
-        cmocka_unit_test(test_reward_is_plus_or_minus_r_end_on_terminal_steps),
+        cmocka_unit_test(test_reward_is_r_end_at_the_goal_and_minus_r_collision_on_contact),
+        cmocka_unit_test(test_reward_defaults_are_the_configured_terminal_values),
         cmocka_unit_test(test_reward_per_metre_pays_full_approach_at_the_allowed_speed),
         cmocka_unit_test(test_reward_per_metre_pays_no_more_inside_d_safe),
         cmocka_unit_test(test_reward_on_timeout_is_the_shaped_reward),

@@ -24,12 +24,17 @@ static void run_usage(FILE *to)
 {
     fprintf(to,
         "usage: it2nav run [--lcm URL] [--algo it2fnn-q|fnn-q|bp-q] [--seed N]\n"
-        "                  [--sarsa] [--no-learn] [--epsilon P] [--timeout S]\n"
+        "                  [--sarsa] [--no-learn] [--epsilon P] [--rate-decay N]\n"
+        "                  [--timeout S]\n"
         "                  [--params-in FILE] [--params-out FILE]\n"
-        "                  [--k-goal K] [--k-obs K] [--r-end R] [--d-safe M]\n"
+        "                  [--k-goal K] [--k-obs K] [--r-end R] [--r-collision R]\n"
+        "                  [--d-safe M]\n"
         "                  [--approach-per-metre | --approach-per-max-step]\n"
         "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
-        "  --k-goal, --k-obs, --r-end, --d-safe   reward constants (docs/model.md)\n"
+        "  --rate-decay N  learning rates times 1 / (1 + k / N) after k episodes;\n"
+        "                0: the paper's constant rates (default 10)\n"
+        "  --k-goal, --k-obs, --r-end, --r-collision, --d-safe\n"
+        "                reward constants (docs/model.md)\n"
         "  --timeout S   seconds without a frame before the simulator counts as lost (5)\n");
 }
 
@@ -90,12 +95,16 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
             bad = parse_number(a, v, 0.0, 4294967295.0, &seed);
         } else if (!strcmp(a, "--epsilon")) {
             bad = parse_float(a, v, 0.0, 1.0, &r->greedy_prob);
+        } else if (!strcmp(a, "--rate-decay")) {
+            bad = parse_float(a, v, 0.0, 1e6, &r->rate_decay);
         } else if (!strcmp(a, "--k-goal")) {
             bad = parse_float(a, v, 0.0, 100.0, &r->reward.k_goal);
         } else if (!strcmp(a, "--k-obs")) {
             bad = parse_float(a, v, 0.0, 100.0, &r->reward.k_obs);
         } else if (!strcmp(a, "--r-end")) {
             bad = parse_float(a, v, 0.0, 100.0, &r->reward.r_end);
+        } else if (!strcmp(a, "--r-collision")) {
+            bad = parse_float(a, v, 0.0, 100.0, &r->reward.r_collision);
         } else if (!strcmp(a, "--d-safe")) {
             bad = parse_float(a, v, 0.01, 5.0, &r->reward.d_safe);
         } else if (!strcmp(a, "--timeout")) {

@@ -38,6 +38,13 @@ static int stub_update(void *net, const float x[IT2_N_IN], unsigned a,
     return IT2_OK;
 }
 
+static void stub_scale_rates(void *net, float scale)
+{
+    struct stub_model *m = net;
+    m->n_scales++;
+    m->last_scale = scale;
+}
+
 void stub_model_init(struct stub_model *m, const float b[IT2_N_OUT],
                      struct it2_model *model)
 {
@@ -53,4 +60,5 @@ void stub_model_init(struct stub_model *m, const float b[IT2_N_OUT],
     model->kind = IT2_BLOB_MLP;
     model->forward = stub_forward;
     model->update = stub_update;
+    model->scale_rates = stub_scale_rates;
 }

@@ -14,6 +14,8 @@ struct stub_model {
     unsigned last_action;  /* arguments of the last update */
     float last_target;
     float last_x[IT2_N_IN];
+    unsigned n_scales;     /* scale_rates calls */
+    float last_scale;      /* argument of the last one */
 };
 
 /* Biases b (may be NULL for zeros), zero weights, rate 0.1. */
