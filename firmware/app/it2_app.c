@@ -18,6 +18,7 @@ void it2_app_cfg_default(struct it2_app_cfg *cfg)
     cfg->explore = 1;
     cfg->frame_timeout_ms = 5000u;
     it2_reward_cfg_default(&cfg->reward);
+    it2_detour_cfg_default(&cfg->detour);
 }
 
 void it2_app_init(struct it2_app *app, const struct it2_agent *agent,
@@ -27,6 +28,7 @@ void it2_app_init(struct it2_app *app, const struct it2_agent *agent,
     app->agent = *agent;
     app->cfg = *cfg;
     app->step = -1;
+    it2_detour_init(&app->detour, &cfg->detour);
 }
 
 static enum it2_outcome it2_frame_outcome(const struct hal_frame *f)
@@ -78,8 +80,15 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
                              outcome != IT2_OUTCOME_TIMEOUT, learn);
     }
     unsigned a = 0;
-    int explore = app->cfg.explore && !f->eval;
-    int err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);
+    int err = IT2_OK;
+    if (it2_detour_step(&app->detour, x, f->range_max_m, f->goal_dist_m, &a)) {
+        /* Following a boundary is not the policy's doing: no transition of
+         * it, nor the switch back, is learned from. */
+        it2_agent_reset(&app->agent);
+    } else {
+        int explore = app->cfg.explore && !f->eval;
+        err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);
+    }
     if (err == IT2_OK) {
         struct it2_wheels w = it2_drive(a, d_min);
         cmd->left_mps = w.left_mps;
@@ -110,6 +119,7 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
     int continues = it2_frame_continues(app, f);
     if (!continues) {
         it2_agent_reset(&app->agent);
+        it2_detour_reset(&app->detour, f->goal_dist_m);
     }
     float d_min = it2_scan_min(f->ranges_m, f->range_max_m);
     enum it2_outcome outcome = continues ? it2_frame_outcome(f) : IT2_OUTCOME_NONE;

@@ -9,12 +9,14 @@
 #include "hal.h"
 #include "agent/it2_agent.h"
 #include "agent/it2_reward.h"
+#include "nav/it2_detour.h"
 
 struct it2_app_cfg {
     uint8_t learn;               /* 1: learn during training episodes */
     uint8_t explore;             /* 1: epsilon-greedy during training episodes */
     uint32_t frame_timeout_ms;   /* a peer silent this long is lost */
     struct it2_reward_cfg reward;
+    struct it2_detour_cfg detour; /* boundary following, off by default */
 };
 
 /* Learn and explore on, a 5 s peer timeout, the spec's reward. */
@@ -23,6 +25,7 @@ void it2_app_cfg_default(struct it2_app_cfg *cfg);
 struct it2_app {
     struct it2_agent agent;
     struct it2_app_cfg cfg;
+    struct it2_detour detour;
     float d_goal_prev;     /* goal distance at the previous frame, metres */
     float d_min_prev;      /* smallest range at the previous frame, metres */
     int32_t episode;       /* episode of the previous frame */

@@ -19,6 +19,7 @@ void it2_run_cfg_default(struct it2_run_cfg *cfg)
     cfg->explore = app.explore;
     cfg->frame_timeout_ms = app.frame_timeout_ms;
     cfg->reward = app.reward;
+    cfg->detour = app.detour;
 }
 
 int it2_app_setup(struct it2_app *app, const struct it2_run_cfg *cfg)
@@ -44,6 +45,7 @@ int it2_app_setup(struct it2_app *app, const struct it2_run_cfg *cfg)
     appcfg.explore = cfg->explore;
     appcfg.frame_timeout_ms = cfg->frame_timeout_ms;
     appcfg.reward = cfg->reward;
+    appcfg.detour = cfg->detour;
     it2_app_init(app, &agent, &appcfg);
     return IT2_OK;
 }

@@ -18,6 +18,7 @@ struct it2_run_cfg {
     uint8_t explore;             /* 1: epsilon-greedy in training episodes */
     uint32_t frame_timeout_ms;   /* peer lost after this long */
     struct it2_reward_cfg reward;
+    struct it2_detour_cfg detour;
 };
 
 /* IT2FNN-Q, seed 1, the paper's constants, learning and exploring. */

@@ -202,6 +202,29 @@ static void test_nothing_stored_loads_as_no_data(void **state)
     assert_int_equal(it2_app_load(&app, buf, sizeof buf), IT2_E_NODATA);
 }
 
+static void test_following_a_boundary_drives_by_its_rule_and_learns_nothing(void **state)
+{
+    struct it2_app_cfg cfg = app.cfg;
+    struct it2_agent agent = app.agent;
+    cfg.explore = 0;
+    cfg.detour.stall_steps = 3;
+    it2_app_init(&app, &agent, &cfg);
+    struct hal_command c;
+    for (int s = 0; s < 6; s++) {
+        struct hal_frame f = frame(s, 0, s);
+        f.goal_dist_m = 8.0f;         /* no progress */
+        for (int i = 0; i < 5; i++) {
+            f.ranges_m[i] = 1.0f;     /* the right sector: a boundary too far */
+        }
+        assert_int_equal(it2_app_step(&app, &f, &c), IT2_OK);
+        /* the stub's policy goes straight; from the third step the goal on
+         * the left (0.1 rad) has the layer keep the boundary on the right
+         * and turn 15 deg towards it */
+        assert_int_equal(c.action, s < 2 ? 2 : 3);
+    }
+    assert_int_equal(model_store.n_updates, 1);
+}
+
 #define T(f) cmocka_unit_test_setup(f, setup)
 int main(void)
 {
@@ -219,6 +242,7 @@ int main(void)
         T(test_saved_parameters_load_back),
         T(test_corrupt_stored_parameters_are_refused_and_kept),
         T(test_nothing_stored_loads_as_no_data),
+        T(test_following_a_boundary_drives_by_its_rule_and_learns_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

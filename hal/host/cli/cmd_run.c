@@ -30,11 +30,15 @@ static void run_usage(FILE *to)
         "                  [--k-goal K] [--k-obs K] [--r-end R] [--r-collision R]\n"
         "                  [--d-safe M]\n"
         "                  [--approach-per-metre | --approach-per-max-step]\n"
+        "                  [--detour-stall N] [--detour-follow M]\n"
         "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
         "  --rate-decay N  learning rates times 1 / (1 + k / N) after k episodes;\n"
         "                0: the paper's constant rates (default 10)\n"
         "  --k-goal, --k-obs, --r-end, --r-collision, --d-safe\n"
         "                reward constants (docs/model.md)\n"
+        "  --detour-stall N  follow a boundary after N steps without progress\n"
+        "                towards the goal (0: off, the default); --detour-follow M\n"
+        "                keeps M metres from it (0.7), by a fixed wall-following rule\n"
         "  --timeout S   seconds without a frame before the simulator counts as lost (5)\n");
 }
 
@@ -97,6 +101,12 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
             bad = parse_float(a, v, 0.0, 1.0, &r->greedy_prob);
         } else if (!strcmp(a, "--rate-decay")) {
             bad = parse_float(a, v, 0.0, 1e6, &r->rate_decay);
+        } else if (!strcmp(a, "--detour-stall")) {
+            double n = 0.0;
+            bad = parse_number(a, v, 0.0, 65535.0, &n);
+            r->detour.stall_steps = (uint16_t)n;
+        } else if (!strcmp(a, "--detour-follow")) {
+            bad = parse_float(a, v, 0.21, 5.0, &r->detour.follow_m);
         } else if (!strcmp(a, "--k-goal")) {
             bad = parse_float(a, v, 0.0, 100.0, &r->reward.k_goal);
         } else if (!strcmp(a, "--k-obs")) {

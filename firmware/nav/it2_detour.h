@@ -1,0 +1,52 @@
+/* Boundary following for maps that need a detour away from the goal (a
+ * U-shaped trap, a wall with one gap): an option, off by default
+ * (docs/results.md, "Detours").
+ *
+ * The learned policy is reactive: it heads for the goal and avoids what
+ * its sectors see, so a trap whose way out leads away from the goal holds
+ * it. This layer is the other half of a Bug planner around that policy:
+ * when the robot has not come closer to the goal than its best for
+ * stall_steps steps, it follows the boundary in front of it with a fixed
+ * rule (keep follow_m from it on one side), until it is closer to the goal
+ * than where it met the boundary (Bug's leave rule); then the policy acts
+ * again. Needs no map and no pose: the sectors, goal distance and bearing. */
+#ifndef IT2_DETOUR_H
+#define IT2_DETOUR_H
+
+#include <stdint.h>
+
+#include "it2_config.h"
+
+struct it2_detour_cfg {
+    uint16_t stall_steps; /* steps without progress before following; 0: off */
+    float progress_m;     /* a new best goal distance must beat the old by this */
+    float follow_m;       /* range kept from the boundary (from the centre), m */
+};
+
+/* Off (stall_steps IT2_DETOUR_STALL_STEPS = 0), IT2_DETOUR_* for the rest. */
+void it2_detour_cfg_default(struct it2_detour_cfg *cfg);
+
+struct it2_detour {
+    struct it2_detour_cfg cfg;
+    float d_best;         /* closest to the goal this episode, metres */
+    float d_hit;          /* goal distance where the boundary was met */
+    uint16_t stalled;     /* steps since d_best last improved */
+    uint8_t lost;         /* steps since the boundary was last in reach */
+    int8_t side;          /* 0: the policy acts; +1 boundary kept on the left, -1 right */
+};
+
+/* Configure and start an episode at goal distance 0. */
+void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
+
+/* A new episode starts at goal distance d_goal: the policy acts. */
+void it2_detour_reset(struct it2_detour *dt, float d_goal);
+
+/* One step with the network state x (sectors / D, bearing / pi, see
+ * it2_state.h), the sensor range D (metres) and the goal distance
+ * (metres): update the mode; while following a boundary write the action
+ * index (0..IT2_N_OUT-1, the order of IT2_ACTION_DEG) and return 1, else
+ * return 0 and leave *action alone. Always 0 when the layer is off. */
+int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],
+                    float range_max, float d_goal, unsigned *action);
+
+#endif /* IT2_DETOUR_H */
