@@ -44,6 +44,15 @@ static int steps_to_follow(struct it2_detour *dt, const float x[IT2_N_IN], int l
     return 0;
 }
 
+/* A layer that has just started following, the boundary on its left. */
+static struct it2_detour following_left(float x[IT2_N_IN])
+{
+    struct it2_detour dt = detour_on(5u);
+    state(0.7f, 2.0f, 5.0f, -0.3f, x);
+    assert_int_equal(steps_to_follow(&dt, x, 10), 5);
+    return dt;
+}
+
 static void test_off_by_default_never_takes_over(void **state_)
 {
     struct it2_detour_cfg cfg;
@@ -99,19 +108,15 @@ static void test_goal_on_the_left_keeps_the_boundary_on_the_right(void **state_)
     state(5.0f, 2.0f, 0.7f, 0.3f, x);
     steps_to_follow(&dt, x, 10);
     assert_int_equal(dt.side, -1);
-    dt = detour_on(5u);
-    state(0.7f, 2.0f, 5.0f, -0.3f, x);
-    steps_to_follow(&dt, x, 10);
+    dt = following_left(x);
     assert_int_equal(dt.side, 1);
 }
 
 static void test_stops_following_once_closer_than_where_it_met_the_boundary(void **state_)
 {
-    struct it2_detour dt = detour_on(5u);
     float x[IT2_N_IN];
     unsigned a;
-    state(0.7f, 2.0f, 5.0f, -0.3f, x);
-    steps_to_follow(&dt, x, 10);
+    struct it2_detour dt = following_left(x);
     assert_int_equal(it2_detour_step(&dt, x, D, 7.5f, &a), 1);  /* away from the goal */
     assert_int_equal(it2_detour_step(&dt, x, D, 5.95f, &a), 1); /* not by 0.1 m */
     assert_int_equal(it2_detour_step(&dt, x, D, 5.85f, &a), 0);
@@ -166,11 +171,9 @@ static void test_lost_boundary_is_a_corner_to_turn_round_then_a_search(void **st
 
 static void test_reset_hands_control_back_to_the_policy(void **state_)
 {
-    struct it2_detour dt = detour_on(5u);
     float x[IT2_N_IN];
     unsigned a;
-    state(0.7f, 2.0f, 5.0f, -0.3f, x);
-    steps_to_follow(&dt, x, 10);
+    struct it2_detour dt = following_left(x);
     it2_detour_reset(&dt, 6.0f);
     assert_int_equal(dt.side, 0);
     assert_int_equal(it2_detour_step(&dt, x, D, 6.0f, &a), 0);
