@@ -115,12 +115,14 @@
 
 /* Boundary following for detours (firmware/nav/it2_detour.h; ours, off by
  * default): steps without progress before following (0: off), the progress
- * that counts, the range kept from the boundary (from the robot's centre). */
+ * that counts, the range kept from the boundary and the range that counts
+ * as hitting it (both from the robot's centre). */
 #ifndef IT2_DETOUR_STALL_STEPS
 #define IT2_DETOUR_STALL_STEPS 0u
 #endif
 #define IT2_DETOUR_PROGRESS_M 0.1f
 #define IT2_DETOUR_FOLLOW_M 0.7f
+#define IT2_DETOUR_HIT_M 0.3f
 
 /* Host builds carry the two baselines; the MCU image sets this to 0 and
  * carries IT2FNN-Q alone (FNN-Q's 1296 rules need 26 KiB of weights). */

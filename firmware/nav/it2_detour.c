@@ -16,6 +16,7 @@ void it2_detour_cfg_default(struct it2_detour_cfg *cfg)
     cfg->stall_steps = IT2_DETOUR_STALL_STEPS;
     cfg->progress_m = IT2_DETOUR_PROGRESS_M;
     cfg->follow_m = IT2_DETOUR_FOLLOW_M;
+    cfg->hit_m = IT2_DETOUR_HIT_M;
 }
 
 void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg)
@@ -33,19 +34,31 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal)
     dt->side = 0;
 }
 
-/* Start following after a stall, stop once closer to the goal than where
- * the boundary was met. */
-static void it2_detour_mode(struct it2_detour *dt, float d_goal, float bearing)
+/* Keep the nearer boundary on its side; on a tie turn the way the goal
+ * lies, the boundary then on the other side. */
+static int8_t it2_detour_side(const float x[IT2_N_IN])
 {
+    if (x[0] != x[2]) {
+        return x[0] < x[2] ? 1 : -1;
+    }
+    return x[3] >= 0.0f ? -1 : 1;
+}
+
+/* Start following after a stall or a near hit, stop once closer to the
+ * goal than where the boundary was met. */
+static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
+                            float range_max, float d_goal)
+{
+    float nearest = x[0] < x[2] ? x[0] : x[2];
+    nearest = (nearest < x[1] ? nearest : x[1]) * range_max;
     if (d_goal < dt->d_best - dt->cfg.progress_m) {
         dt->d_best = d_goal;
         dt->stalled = 0;
     } else if (dt->stalled < UINT16_MAX) {
         dt->stalled++;
     }
-    if (dt->side == 0 && dt->stalled >= dt->cfg.stall_steps) {
-        /* Turn the way the goal lies: the boundary is then on the other side. */
-        dt->side = bearing >= 0.0f ? -1 : 1;
+    if (dt->side == 0 && (dt->stalled >= dt->cfg.stall_steps || nearest < dt->cfg.hit_m)) {
+        dt->side = it2_detour_side(x);
         dt->d_hit = d_goal;
         dt->stalled = 0;
         dt->lost = IT2_DETOUR_CORNER_STEPS;
@@ -85,7 +98,7 @@ int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],
     if (dt->cfg.stall_steps == 0u) {
         return 0;
     }
-    it2_detour_mode(dt, d_goal, x[3]);
+    it2_detour_mode(dt, x, range_max, d_goal);
     if (dt->side == 0) {
         return 0;
     }

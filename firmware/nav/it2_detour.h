@@ -9,7 +9,10 @@
  * stall_steps steps, it follows the boundary in front of it with a fixed
  * rule (keep follow_m from it on one side), until it is closer to the goal
  * than where it met the boundary (Bug's leave rule); then the policy acts
- * again. Needs no map and no pose: the sectors, goal distance and bearing. */
+ * again. It also takes over when the robot comes within hit_m of an
+ * obstacle (Bug's hit point), which a policy creeping along a boundary
+ * towards the goal never counts as a stall. Needs no map and no pose: the
+ * sectors, goal distance and bearing. */
 #ifndef IT2_DETOUR_H
 #define IT2_DETOUR_H
 
@@ -21,6 +24,7 @@ struct it2_detour_cfg {
     uint16_t stall_steps; /* steps without progress before following; 0: off */
     float progress_m;     /* a new best goal distance must beat the old by this */
     float follow_m;       /* range kept from the boundary (from the centre), m */
+    float hit_m;          /* nearer than this to an obstacle: follow at once, m */
 };
 
 /* Off (stall_steps IT2_DETOUR_STALL_STEPS = 0), IT2_DETOUR_* for the rest. */
@@ -43,7 +47,8 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
 /* One step with the network state x (sectors / D, bearing / pi, see
  * it2_state.h), the sensor range D (metres) and the goal distance
- * (metres): update the mode; while following a boundary write the action
+ * (metres): update the mode; the boundary followed is on the side whose
+ * sector is nearer (on a tie, the side away from the goal); while following a boundary write the action
  * index (0..IT2_N_OUT-1, the order of IT2_ACTION_DEG) and return 1, else
  * return 0 and leave *action alone. Always 0 when the layer is off. */
 int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],

@@ -18,6 +18,7 @@ static struct it2_detour detour_on(uint16_t stall)
     cfg.stall_steps = stall;
     cfg.progress_m = 0.1f;
     cfg.follow_m = 0.7f;
+    cfg.hit_m = 0.3f;
     it2_detour_init(&dt, &cfg);
     it2_detour_reset(&dt, 6.0f);
     return dt;
@@ -101,15 +102,45 @@ static void test_creeping_closer_by_less_than_progress_counts_as_stalled(void **
     assert_int_equal(n, 19); /* 0.076 m in 19 steps: no new best by 0.1 m */
 }
 
-static void test_goal_on_the_left_keeps_the_boundary_on_the_right(void **state_)
+static void test_the_nearer_side_is_the_boundary_followed(void **state_)
 {
     struct it2_detour dt = detour_on(5u);
     float x[IT2_N_IN];
-    state(5.0f, 2.0f, 0.7f, 0.3f, x);
+    state(5.0f, 2.0f, 0.7f, -0.3f, x);
     steps_to_follow(&dt, x, 10);
     assert_int_equal(dt.side, -1);
     dt = following_left(x);
     assert_int_equal(dt.side, 1);
+}
+
+static void test_on_a_tie_the_robot_turns_the_way_the_goal_lies(void **state_)
+{
+    struct it2_detour dt = detour_on(5u);
+    float x[IT2_N_IN];
+    state(1.5f, 0.9f, 1.5f, 0.3f, x); /* goal on the left: boundary kept right */
+    steps_to_follow(&dt, x, 10);
+    assert_int_equal(dt.side, -1);
+    dt = detour_on(5u);
+    state(1.5f, 0.9f, 1.5f, -0.3f, x);
+    steps_to_follow(&dt, x, 10);
+    assert_int_equal(dt.side, 1);
+}
+
+static void test_coming_within_hit_range_follows_at_once(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float x[IT2_N_IN];
+    state(2.0f, 0.29f, 5.0f, 0.0f, x);
+    assert_int_equal(steps_to_follow(&dt, x, 100), 1);
+    assert_int_equal(dt.side, 1);
+}
+
+static void test_just_outside_hit_range_waits_for_the_stall(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float x[IT2_N_IN];
+    state(2.0f, 0.31f, 5.0f, 0.0f, x);
+    assert_int_equal(steps_to_follow(&dt, x, 100), 50);
 }
 
 static void test_stops_following_once_closer_than_where_it_met_the_boundary(void **state_)
@@ -186,7 +217,10 @@ int main(void)
         cmocka_unit_test(test_follows_after_stall_steps_without_progress),
         cmocka_unit_test(test_progress_towards_the_goal_postpones_following),
         cmocka_unit_test(test_creeping_closer_by_less_than_progress_counts_as_stalled),
-        cmocka_unit_test(test_goal_on_the_left_keeps_the_boundary_on_the_right),
+        cmocka_unit_test(test_the_nearer_side_is_the_boundary_followed),
+        cmocka_unit_test(test_on_a_tie_the_robot_turns_the_way_the_goal_lies),
+        cmocka_unit_test(test_coming_within_hit_range_follows_at_once),
+        cmocka_unit_test(test_just_outside_hit_range_waits_for_the_stall),
         cmocka_unit_test(test_stops_following_once_closer_than_where_it_met_the_boundary),
         cmocka_unit_test(test_boundary_ahead_turns_hard_away_from_the_followed_side),
         cmocka_unit_test(test_boundary_too_far_turns_towards_it),

@@ -30,7 +30,7 @@ static void run_usage(FILE *to)
         "                  [--k-goal K] [--k-obs K] [--r-end R] [--r-collision R]\n"
         "                  [--d-safe M]\n"
         "                  [--approach-per-metre | --approach-per-max-step]\n"
-        "                  [--detour-stall N] [--detour-follow M]\n"
+        "                  [--detour-stall N] [--detour-follow M] [--detour-hit M]\n"
         "  --epsilon P   probability of the greedy action (paper: 0.85)\n"
         "  --rate-decay N  learning rates times 1 / (1 + k / N) after k episodes;\n"
         "                0: the paper's constant rates (default 10)\n"
@@ -38,7 +38,8 @@ static void run_usage(FILE *to)
         "                reward constants (docs/model.md)\n"
         "  --detour-stall N  follow a boundary after N steps without progress\n"
         "                towards the goal (0: off, the default); --detour-follow M\n"
-        "                keeps M metres from it (0.7), by a fixed wall-following rule\n"
+        "                keeps M metres from it (0.7), by a fixed wall-following rule;\n"
+        "                --detour-hit M follows at once nearer than M metres (0.3)\n"
         "  --timeout S   seconds without a frame before the simulator counts as lost (5)\n");
 }
 
@@ -107,6 +108,8 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
             r->detour.stall_steps = (uint16_t)n;
         } else if (!strcmp(a, "--detour-follow")) {
             bad = parse_float(a, v, 0.21, 5.0, &r->detour.follow_m);
+        } else if (!strcmp(a, "--detour-hit")) {
+            bad = parse_float(a, v, 0.0, 5.0, &r->detour.hit_m);
         } else if (!strcmp(a, "--k-goal")) {
             bad = parse_float(a, v, 0.0, 100.0, &r->reward.k_goal);
         } else if (!strcmp(a, "--k-obs")) {
@@ -122,8 +125,10 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
         } else {
             bad = 1;
         }
-        if (bad) {
+        if (bad > 0) { /* < 0: the value's parser has said what was wrong */
             fprintf(stderr, "error: it2nav run: bad or incomplete option '%s'\n", a);
+        }
+        if (bad) {
             run_usage(stderr);
             return -1;
         }
