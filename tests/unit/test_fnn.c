@@ -12,6 +12,7 @@
 
 #include "net/fnn.h"
 #include "net/it2_set.h"
+#include "model_checks.h"
 #include "net_fd.h"
 
 #define N_SET_PARAMS (2 * IT2_N_IN * FNN_SETS)
@@ -81,6 +82,14 @@ static float q_of(const float x[IT2_N_IN], unsigned k)
     float q[IT2_N_OUT];
     assert_int_equal(fnn_forward(&net, x, q), IT2_OK);
     return q[k];
+}
+
+/* The network from init, seen through the agent's interface. */
+static struct it2_model model_of_net(void)
+{
+    struct it2_model m;
+    fnn_model(&net, &m);
+    return m;
 }
 
 static void test_init_sets_follow_the_spec(void **state)
@@ -270,19 +279,10 @@ static void test_gradient_matches_central_differences_in_double(void **state)
     assert_int_equal(cases, 4); /* the check is not vacuous */
 }
 
-/* One update at x towards target; 1 if (target - Q(x))^2 went down. */
-static int update_reduces_error(const float x[IT2_N_IN], unsigned a,
-                                float target)
-{
-    float e, before = target - q_of(x, a);
-    assert_int_equal(fnn_update(&net, x, a, target, &e), IT2_OK);
-    assert_true(e == before);
-    float after = target - q_of(x, a);
-    return after * after < before * before;
-}
 
 static void test_update_reduces_the_squared_error_at_that_input(void **state)
 {
+    struct it2_model m = model_of_net();
     struct it2_rng rng;
     it2_rng_seed(&rng, 6u);
     for (int c = 0; c < 20; c++) {
@@ -290,7 +290,7 @@ static void test_update_reduces_the_squared_error_at_that_input(void **state)
         unsigned a = (unsigned)c % IT2_N_OUT;
         init(60u + (uint32_t)c);
         random_x(&rng, x);
-        assert_true(update_reduces_error(x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
+        assert_true(update_reduces_error(&m, x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
     }
 }
 
@@ -321,6 +321,7 @@ static void rates_for_half_step(const float x[IT2_N_IN], unsigned a)
 static void test_update_in_the_linear_regime_reduces_the_error_anywhere(
     void **state)
 {
+    struct it2_model m = model_of_net();
     struct it2_rng rng;
     it2_rng_seed(&rng, 7u);
     for (int c = 0; c < 20; c++) {
@@ -330,7 +331,7 @@ static void test_update_in_the_linear_regime_reduces_the_error_anywhere(
         randomise(&rng);
         random_x(&rng, x);
         rates_for_half_step(x, a);
-        assert_true(update_reduces_error(x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
+        assert_true(update_reduces_error(&m, x, a, q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f)));
     }
 }
 
@@ -383,14 +384,9 @@ static void test_update_raises_sigma_to_the_floor(void **state)
 
 static void test_non_finite_target_is_refused_and_counted(void **state)
 {
-    static struct fnn_params old;
-    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, e;
     init(10u);
-    old = net.p;
-    assert_int_equal(fnn_update(&net, x, 0, NAN, &e), IT2_E_RANGE);
-    assert_int_equal(fnn_update(&net, x, 1, -INFINITY, &e), IT2_E_RANGE);
-    assert_memory_equal(&old, &net.p, sizeof old);
-    assert_int_equal(net.refused, 2);
+    struct it2_model m = model_of_net();
+    check_non_finite_targets_are_refused(&m, &net.refused);
 }
 
 static void test_step_too_large_is_refused_with_old_parameters(void **state)
@@ -408,15 +404,10 @@ static void test_step_too_large_is_refused_with_old_parameters(void **state)
 
 static void test_non_finite_input_is_refused_and_counted(void **state)
 {
-    static struct fnn_params old;
-    float x[IT2_N_IN] = {INFINITY, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], e = 1.0f;
+    const float x[IT2_N_IN] = {INFINITY, 0.5f, 0.9f, 0.3f};
     init(12u);
-    old = net.p;
-    assert_int_equal(fnn_forward(&net, x, q), IT2_E_RANGE);
-    assert_int_equal(fnn_update(&net, x, 0, 0.1f, &e), IT2_E_RANGE);
-    assert_true(e == 0.0f);
-    assert_memory_equal(&old, &net.p, sizeof old);
-    assert_int_equal(net.refused, 1);
+    struct it2_model m = model_of_net();
+    check_non_finite_input_is_refused(&m, &net.refused, x);
 }
 
 static void test_input_outside_every_set_reports_no_firing(void **state)
@@ -438,18 +429,9 @@ static void test_output_index_out_of_range_is_invalid(void **state)
 
 static void test_model_binding_calls_the_network(void **state)
 {
-    struct it2_model m;
-    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], e;
     init(15u);
-    fnn_model(&net, &m);
-    assert_string_equal(m.name, "fnn-q");
-    assert_ptr_equal(m.net, &net);
-    assert_ptr_equal(m.params, &net.p);
-    assert_int_equal(m.params_size, sizeof net.p);
-    assert_int_equal(m.forward(m.net, x, q), IT2_OK);
-    assert_true(q[4] == q_of(x, 4));
-    assert_int_equal(m.update(m.net, x, 4, q[4] - 0.5f, &e), IT2_OK);
-    assert_true(e == -0.5f && q_of(x, 4) < q[4]);
+    struct it2_model m = model_of_net();
+    check_binding(&m, "fnn-q", &net, &net.p, sizeof net.p, 4u, -0.5f);
 }
 
 int main(void)

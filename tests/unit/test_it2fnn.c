@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "net/it2fnn.h"
+#include "model_checks.h"
 #include "net_fd.h"
 
 #define N_SET_PARAMS (3 * IT2_N_IN * IT2_SETS)
@@ -95,6 +96,14 @@ static float q_of(const float x[IT2_N_IN], unsigned k)
     float q[IT2_N_OUT];
     assert_int_equal(it2fnn_forward(&net, x, q), IT2_OK);
     return q[k];
+}
+
+/* The network from init, seen through the agent's interface. */
+static struct it2_model model_of_net(void)
+{
+    struct it2_model m;
+    it2fnn_model(&net, &m);
+    return m;
 }
 
 static void test_init_sets_are_the_expertise_sets(void **state)
@@ -347,19 +356,10 @@ static void test_gradient_is_the_same_with_every_km_algorithm(void **state)
     }
 }
 
-/* One update at x towards target; 1 if (target - Q(x))^2 went down. */
-static int update_reduces_error(const float x[IT2_N_IN], unsigned a,
-                                float target)
-{
-    float e, before = target - q_of(x, a);
-    assert_int_equal(it2fnn_update(&net, x, a, target, &e), IT2_OK);
-    assert_true(e == before);
-    float after = target - q_of(x, a);
-    return after * after < before * before;
-}
 
 static void test_update_reduces_the_squared_error_at_that_input(void **state)
 {
+    struct it2_model m = model_of_net();
     struct it2_rng rng;
     it2_rng_seed(&rng, 11u);
     for (int c = 0; c < 40; c++) {
@@ -368,7 +368,7 @@ static void test_update_reduces_the_squared_error_at_that_input(void **state)
         init(200u + (uint32_t)c);
         random_x(&rng, x);
         float target = q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f);
-        assert_true(update_reduces_error(x, a, target));
+        assert_true(update_reduces_error(&m, x, a, target));
     }
 }
 
@@ -402,6 +402,7 @@ static void rates_for_half_step(const float x[IT2_N_IN], unsigned a)
 static void test_update_in_the_linear_regime_reduces_the_error_anywhere(
     void **state)
 {
+    struct it2_model m = model_of_net();
     struct it2_rng rng;
     it2_rng_seed(&rng, 12u);
     for (int c = 0; c < 40; c++) {
@@ -412,7 +413,7 @@ static void test_update_in_the_linear_regime_reduces_the_error_anywhere(
         random_x(&rng, x);
         rates_for_half_step(x, a);
         float target = q_of(x, a) + it2_rng_range(&rng, -0.5f, 0.5f);
-        assert_true(update_reduces_error(x, a, target));
+        assert_true(update_reduces_error(&m, x, a, target));
     }
 }
 
@@ -517,14 +518,9 @@ static void test_update_merges_centres_that_cross_into_their_mean(void **state)
 
 static void test_non_finite_target_is_refused_and_counted(void **state)
 {
-    static struct it2fnn_params old;
-    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, e;
     init(16u);
-    old = net.p;
-    assert_int_equal(it2fnn_update(&net, x, 0, NAN, &e), IT2_E_RANGE);
-    assert_int_equal(it2fnn_update(&net, x, 1, INFINITY, &e), IT2_E_RANGE);
-    assert_memory_equal(&old, &net.p, sizeof old);
-    assert_int_equal(net.refused, 2);
+    struct it2_model m = model_of_net();
+    check_non_finite_targets_are_refused(&m, &net.refused);
 }
 
 static void test_step_too_large_is_refused_with_old_parameters(void **state)
@@ -545,15 +541,10 @@ static void test_step_too_large_is_refused_with_old_parameters(void **state)
 
 static void test_non_finite_input_is_refused_and_counted(void **state)
 {
-    static struct it2fnn_params old;
-    float x[IT2_N_IN] = {0.2f, NAN, 0.9f, 0.3f}, q[IT2_N_OUT], e = 1.0f;
+    const float x[IT2_N_IN] = {0.2f, NAN, 0.9f, 0.3f};
     init(18u);
-    old = net.p;
-    assert_int_equal(it2fnn_forward(&net, x, q), IT2_E_RANGE);
-    assert_int_equal(it2fnn_update(&net, x, 0, 0.1f, &e), IT2_E_RANGE);
-    assert_true(e == 0.0f);
-    assert_memory_equal(&old, &net.p, sizeof old);
-    assert_int_equal(net.refused, 1);
+    struct it2_model m = model_of_net();
+    check_non_finite_input_is_refused(&m, &net.refused, x);
 }
 
 static void test_input_outside_every_set_reports_no_firing(void **state)
@@ -576,18 +567,9 @@ static void test_output_index_out_of_range_is_invalid(void **state)
 
 static void test_model_binding_calls_the_network(void **state)
 {
-    struct it2_model m;
-    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], e;
     init(21u);
-    it2fnn_model(&net, &m);
-    assert_string_equal(m.name, "it2fnn-q");
-    assert_ptr_equal(m.net, &net);
-    assert_ptr_equal(m.params, &net.p);
-    assert_int_equal(m.params_size, sizeof net.p);
-    assert_int_equal(m.forward(m.net, x, q), IT2_OK);
-    assert_true(q[1] == q_of(x, 1));
-    assert_int_equal(m.update(m.net, x, 1, q[1] + 0.5f, &e), IT2_OK);
-    assert_true(e == 0.5f && q_of(x, 1) > q[1]);
+    struct it2_model m = model_of_net();
+    check_binding(&m, "it2fnn-q", &net, &net.p, sizeof net.p, 1u, 0.5f);
 }
 
 static void test_scaled_rates_take_a_proportionally_smaller_step(void **state)

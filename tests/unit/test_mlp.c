@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "net/mlp.h"
+#include "model_checks.h"
 #include "net_fd.h"
 
 #define N_PARAMS (MLP_HIDDEN * IT2_N_IN + MLP_HIDDEN + IT2_N_OUT * MLP_HIDDEN + IT2_N_OUT)
@@ -61,6 +62,14 @@ static float q_of(const float x[IT2_N_IN], unsigned k)
     float q[IT2_N_OUT];
     assert_int_equal(mlp_forward(&net, x, q), IT2_OK);
     return q[k];
+}
+
+/* The network from init, seen through the agent's interface. */
+static struct it2_model model_of_net(void)
+{
+    struct it2_model m;
+    mlp_model(&net, &m);
+    return m;
 }
 
 static void test_init_weights_are_uniform_within_one_over_sqrt_fan_in(void **state)
@@ -160,17 +169,13 @@ static void test_update_reduces_the_squared_error_at_that_input(void **state)
 {
     struct it2_rng rng;
     it2_rng_seed(&rng, 5u);
+    struct it2_model m = model_of_net();
     for (int c = 0; c < 40; c++) {
-        float x[IT2_N_IN], e;
+        float x[IT2_N_IN];
         unsigned a = (unsigned)c % IT2_N_OUT;
         init(50u + (uint32_t)c);
         random_x(&rng, x);
-        float target = q_of(x, a) + it2_rng_range(&rng, -1.0f, 1.0f);
-        float before = target - q_of(x, a);
-        assert_int_equal(mlp_update(&net, x, a, target, &e), IT2_OK);
-        assert_true(e == before);
-        float after = target - q_of(x, a);
-        assert_true(after * after < before * before);
+        assert_true(update_reduces_error(&m, x, a, q_of(x, a) + it2_rng_range(&rng, -1.0f, 1.0f)));
     }
 }
 
@@ -195,14 +200,9 @@ static void test_update_step_is_rate_times_error_times_gradient(void **state)
 
 static void test_non_finite_target_is_refused_and_counted(void **state)
 {
-    struct mlp_params old;
-    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, e;
     init(7u);
-    old = net.p;
-    assert_int_equal(mlp_update(&net, x, 0, NAN, &e), IT2_E_RANGE);
-    assert_int_equal(mlp_update(&net, x, 4, INFINITY, &e), IT2_E_RANGE);
-    assert_memory_equal(&old, &net.p, sizeof old);
-    assert_int_equal(net.refused, 2);
+    struct it2_model m = model_of_net();
+    check_non_finite_targets_are_refused(&m, &net.refused);
 }
 
 static void test_step_too_large_is_refused_with_old_parameters(void **state)
@@ -220,15 +220,10 @@ static void test_step_too_large_is_refused_with_old_parameters(void **state)
 
 static void test_non_finite_input_is_refused_and_counted(void **state)
 {
-    struct mlp_params old;
-    float x[IT2_N_IN] = {0.2f, 0.5f, NAN, 0.3f}, q[IT2_N_OUT], e = 1.0f;
+    const float x[IT2_N_IN] = {0.2f, 0.5f, NAN, 0.3f};
     init(9u);
-    old = net.p;
-    assert_int_equal(mlp_forward(&net, x, q), IT2_E_RANGE);
-    assert_int_equal(mlp_update(&net, x, 0, 0.1f, &e), IT2_E_RANGE);
-    assert_true(e == 0.0f);
-    assert_memory_equal(&old, &net.p, sizeof old);
-    assert_int_equal(net.refused, 1);
+    struct it2_model m = model_of_net();
+    check_non_finite_input_is_refused(&m, &net.refused, x);
 }
 
 static void test_output_index_out_of_range_is_invalid(void **state)
@@ -242,18 +237,9 @@ static void test_output_index_out_of_range_is_invalid(void **state)
 
 static void test_model_binding_calls_the_network(void **state)
 {
-    struct it2_model m;
-    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], e;
     init(11u);
-    mlp_model(&net, &m);
-    assert_string_equal(m.name, "bp-q");
-    assert_ptr_equal(m.net, &net);
-    assert_ptr_equal(m.params, &net.p);
-    assert_int_equal(m.params_size, sizeof net.p);
-    assert_int_equal(m.forward(m.net, x, q), IT2_OK);
-    assert_true(q[0] == q_of(x, 0));
-    assert_int_equal(m.update(m.net, x, 0, q[0] + 0.5f, &e), IT2_OK);
-    assert_true(e == 0.5f && q_of(x, 0) > q[0]);
+    struct it2_model m = model_of_net();
+    check_binding(&m, "bp-q", &net, &net.p, sizeof net.p, 0u, 0.5f);
 }
 
 int main(void)
