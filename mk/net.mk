@@ -34,13 +34,15 @@ $$(NET_LIB_$(1)): $$(NET_OBJS_$(1))
 	rm -f $$@ && $$(AR) rcs $$@ $$^
 
 $(NET_VAR_DIR)/bin/%_$(1): $(NET_VAR_DIR)/$(1)/obj/tests/unit/%.o \
-    $(NET_VAR_DIR)/$(1)/obj/tests/unit/support/net_fd.o $$(NET_LIB_$(1))
+    $(NET_VAR_DIR)/$(1)/obj/tests/unit/support/net_fd.o \
+    $(NET_VAR_DIR)/$(1)/obj/tests/unit/support/model_checks.o $$(NET_LIB_$(1))
 	@mkdir -p $$(@D)
 	$$(CC) $$^ -o $$@ -lcmocka -lm
 
 NET_VAR_BINS += $$(NET_VAR_TESTS:%=$(NET_VAR_DIR)/bin/%_$(1))
 NET_VAR_OBJS += $$(NET_OBJS_$(1)) \
                 $(NET_VAR_DIR)/$(1)/obj/tests/unit/support/net_fd.o \
+                $(NET_VAR_DIR)/$(1)/obj/tests/unit/support/model_checks.o \
                 $$(NET_VAR_TESTS:%=$(NET_VAR_DIR)/$(1)/obj/tests/unit/%.o)
 endef
 
