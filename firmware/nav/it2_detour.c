@@ -30,7 +30,7 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal)
     dt->d_best = d_goal;
     dt->d_hit = d_goal;
     dt->stalled = 0;
-    dt->lost = IT2_DETOUR_CORNER_STEPS;
+    dt->lost = IT2_DETOUR_CORNER_STEPS; /* no boundary met yet: search, no corner */
     dt->side = 0;
 }
 
@@ -61,7 +61,7 @@ static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
         dt->side = it2_detour_side(x);
         dt->d_hit = d_goal;
         dt->stalled = 0;
-        dt->lost = IT2_DETOUR_CORNER_STEPS;
+        dt->lost = IT2_DETOUR_CORNER_STEPS; /* as at reset */
     } else if (dt->side != 0 && d_goal < dt->d_hit - dt->cfg.progress_m) {
         dt->side = 0;
         dt->stalled = 0;
