@@ -251,3 +251,33 @@ def test_same_seed_same_result_bytes_for_every_algorithm():
             ra = open(os.path.join(a, "result.json"), "rb").read()
             rb = open(os.path.join(b, "result.json"), "rb").read()
             assert ra == rb, algo
+
+
+def u_trap_run(out, *extra):
+    """10 training episodes on the U-trap, seed 1, then the greedy run."""
+    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "u-trap.json"),
+                        "--algo", "it2fnn-q", "--episodes", "10", "--seed", "1",
+                        "--out", out, "--quiet", *extra],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    return json.load(open(os.path.join(out, "result.json")))
+
+
+@case
+def test_without_the_detour_option_the_u_trap_holds_the_greedy_robot():
+    with tempfile.TemporaryDirectory() as tmp:
+        r = u_trap_run(tmp)
+        assert "detour" not in r
+        assert r["eval"]["outcome"] != "goal", r["eval"]["outcome"]
+
+
+@case
+def test_the_detour_option_takes_the_greedy_robot_out_of_the_u_trap():
+    with tempfile.TemporaryDirectory() as tmp:
+        r = u_trap_run(tmp, "--detour-stall", "50")
+        assert r["detour"] == {"stall_steps": 50}, r.get("detour")
+        ev = r["eval"]
+        assert ev["outcome"] == "goal", ev["outcome"]
+        # out of the U and round an arm: the path leaves the band between
+        # the arms (y 3.2 .. 6.8) before the goal
+        assert any(y > 7.2 or y < 2.8 for _, y in ev["path"]), "never left the U's band"
