@@ -47,17 +47,15 @@ static int8_t it2_detour_side(const float x[IT2_N_IN])
 /* Start following after a stall or a near hit, stop once closer to the
  * goal than where the boundary was met. */
 static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
-                            float range_max, float d_goal)
+                            float d_goal, float d_min)
 {
-    float nearest = x[0] < x[2] ? x[0] : x[2];
-    nearest = (nearest < x[1] ? nearest : x[1]) * range_max;
     if (d_goal < dt->d_best - dt->cfg.progress_m) {
         dt->d_best = d_goal;
         dt->stalled = 0;
     } else if (dt->stalled < UINT16_MAX) {
         dt->stalled++;
     }
-    if (dt->side == 0 && (dt->stalled >= dt->cfg.stall_steps || nearest < dt->cfg.hit_m)) {
+    if (dt->side == 0 && (dt->stalled >= dt->cfg.stall_steps || d_min < dt->cfg.hit_m)) {
         dt->side = it2_detour_side(x);
         dt->d_hit = d_goal;
         dt->stalled = 0;
@@ -75,7 +73,8 @@ static unsigned it2_detour_follow(struct it2_detour *dt, float near_m,
 {
     int s = dt->side, away = -dt->side;
     float f = dt->cfg.follow_m;
-    if (near_m > 2.0f * f) {
+    int out_of_reach = near_m > 2.0f * f;
+    if (out_of_reach) {
         dt->lost = dt->lost < UINT8_MAX ? (uint8_t)(dt->lost + 1u) : UINT8_MAX;
     } else {
         dt->lost = 0;
@@ -83,7 +82,7 @@ static unsigned it2_detour_follow(struct it2_detour *dt, float near_m,
     if (ahead_m < f + IT2_DETOUR_BAND_M) {
         return IT2_TURN(away, 2u);
     }
-    if (near_m > 2.0f * f) {
+    if (out_of_reach) {
         return dt->lost <= IT2_DETOUR_CORNER_STEPS ? IT2_TURN(s, 2u) : IT2_ACT_STRAIGHT;
     }
     if (near_m > f + IT2_DETOUR_BAND_M) {
@@ -93,12 +92,12 @@ static unsigned it2_detour_follow(struct it2_detour *dt, float near_m,
 }
 
 int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],
-                    float range_max, float d_goal, unsigned *action)
+                    float range_max, float d_goal, float d_min, unsigned *action)
 {
     if (dt->cfg.stall_steps == 0u) {
         return 0;
     }
-    it2_detour_mode(dt, x, range_max, d_goal);
+    it2_detour_mode(dt, x, d_goal, d_min);
     if (dt->side == 0) {
         return 0;
     }

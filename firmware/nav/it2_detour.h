@@ -46,12 +46,13 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
 void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
 /* One step with the network state x (sectors / D, bearing / pi, see
- * it2_state.h), the sensor range D (metres) and the goal distance
- * (metres): update the mode; the boundary followed is on the side whose
+ * it2_state.h), the sensor range D, the goal distance and the smallest
+ * range d_min (it2_scan_min), all metres: update the mode; the boundary followed is on the side whose
  * sector is nearer (on a tie, the side away from the goal); while following a boundary write the action
  * index (0..IT2_N_OUT-1, the order of IT2_ACTION_DEG) and return 1, else
  * return 0 and leave *action alone. Always 0 when the layer is off. */
 int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],
-                    float range_max, float d_goal, unsigned *action);
+                    float range_max, float d_goal, float d_min,
+                    unsigned *action);
 
 #endif /* IT2_DETOUR_H */

@@ -33,12 +33,21 @@ static void state(float left, float front, float right, float bearing, float x[I
     x[3] = bearing;
 }
 
+/* One step of the layer on state x, the smallest range being its
+ * nearest sector's (as it2_scan_min gives it). */
+static int step(struct it2_detour *dt, const float x[IT2_N_IN], float d_goal, unsigned *a)
+{
+    float near = x[0] < x[2] ? x[0] : x[2];
+    float d_min = (near < x[1] ? near : x[1]) * D;
+    return it2_detour_step(dt, x, D, d_goal, d_min, a);
+}
+
 /* Steps at a constant goal distance until the layer takes over; the count. */
 static int steps_to_follow(struct it2_detour *dt, const float x[IT2_N_IN], int limit)
 {
     unsigned a;
     for (int n = 1; n <= limit; n++) {
-        if (it2_detour_step(dt, x, D, 6.0f, &a)) {
+        if (step(dt, x, 6.0f, &a)) {
             return n;
         }
     }
@@ -65,7 +74,7 @@ static void test_off_by_default_never_takes_over(void **state_)
     it2_detour_init(&dt, &cfg);
     state(0.5f, 0.5f, 0.5f, 0.0f, x);
     for (int i = 0; i < 1000; i++) {
-        assert_int_equal(it2_detour_step(&dt, x, D, 6.0f, &a), 0);
+        assert_int_equal(step(&dt, x, 6.0f, &a), 0);
     }
     assert_int_equal(a, 99u);
 }
@@ -85,7 +94,7 @@ static void test_progress_towards_the_goal_postpones_following(void **state_)
     unsigned a;
     state(0.6f, 2.0f, 5.0f, 0.0f, x);
     for (int i = 0; i < 200; i++) {
-        assert_int_equal(it2_detour_step(&dt, x, D, 6.0f - 0.11f * (float)i, &a), 0);
+        assert_int_equal(step(&dt, x, 6.0f - 0.11f * (float)i, &a), 0);
     }
 }
 
@@ -96,7 +105,7 @@ static void test_creeping_closer_by_less_than_progress_counts_as_stalled(void **
     unsigned a;
     int n = 0;
     state(0.6f, 2.0f, 5.0f, 0.0f, x);
-    while (!it2_detour_step(&dt, x, D, 6.0f - 0.004f * (float)n, &a) && n < 100) {
+    while (!step(&dt, x, 6.0f - 0.004f * (float)n, &a) && n < 100) {
         n++;
     }
     assert_int_equal(n, 19); /* 0.076 m in 19 steps: no new best by 0.1 m */
@@ -148,9 +157,9 @@ static void test_stops_following_once_closer_than_where_it_met_the_boundary(void
     float x[IT2_N_IN];
     unsigned a;
     struct it2_detour dt = following_left(x);
-    assert_int_equal(it2_detour_step(&dt, x, D, 7.5f, &a), 1);  /* away from the goal */
-    assert_int_equal(it2_detour_step(&dt, x, D, 5.95f, &a), 1); /* not by 0.1 m */
-    assert_int_equal(it2_detour_step(&dt, x, D, 5.85f, &a), 0);
+    assert_int_equal(step(&dt, x, 7.5f, &a), 1);  /* away from the goal */
+    assert_int_equal(step(&dt, x, 5.95f, &a), 1); /* not by 0.1 m */
+    assert_int_equal(step(&dt, x, 5.85f, &a), 0);
 }
 
 /* The action of one following step with the boundary on the left. */
@@ -160,7 +169,7 @@ static unsigned follow_left(float left, float front)
     float x[IT2_N_IN];
     unsigned a = 99u;
     state(left, front, 5.0f, -0.3f, x);
-    assert_int_equal(it2_detour_step(&dt, x, D, 6.0f, &a), 1);
+    assert_int_equal(step(&dt, x, 6.0f, &a), 1);
     return a;
 }
 
@@ -190,13 +199,13 @@ static void test_lost_boundary_is_a_corner_to_turn_round_then_a_search(void **st
     float x[IT2_N_IN];
     unsigned a;
     state(0.7f, 3.0f, 5.0f, -0.3f, x);
-    it2_detour_step(&dt, x, D, 6.0f, &a);
+    step(&dt, x, 6.0f, &a);
     state(5.0f, 5.0f, 5.0f, -0.3f, x);
     for (int i = 0; i < 6; i++) {
-        assert_int_equal(it2_detour_step(&dt, x, D, 6.0f, &a), 1);
+        assert_int_equal(step(&dt, x, 6.0f, &a), 1);
         assert_int_equal(a, LEFT30);
     }
-    assert_int_equal(it2_detour_step(&dt, x, D, 6.0f, &a), 1);
+    assert_int_equal(step(&dt, x, 6.0f, &a), 1);
     assert_int_equal(a, STRAIGHT);
 }
 
@@ -207,7 +216,7 @@ static void test_reset_hands_control_back_to_the_policy(void **state_)
     struct it2_detour dt = following_left(x);
     it2_detour_reset(&dt, 6.0f);
     assert_int_equal(dt.side, 0);
-    assert_int_equal(it2_detour_step(&dt, x, D, 6.0f, &a), 0);
+    assert_int_equal(step(&dt, x, 6.0f, &a), 0);
 }
 
 int main(void)
