@@ -69,10 +69,13 @@
 #define KM_MAX_RULES 1024
 #endif
 
-/* Iteration bound of KM and EKM. Exact KM converges in at most n
- * iterations; the bound is a guard against a broken invariant. */
+/* Iteration bound of KM and EKM. After their first step every step that
+ * does not stop lowers the switch point, so n rules take at most n + 2
+ * steps (docs/km.md); a bound of KM_MAX_RULES + 2 is never a working
+ * limit, only a guard against a broken invariant. Random cases stop
+ * within 16; adversarial ones of a few hundred rules need over 128. */
 #ifndef KM_MAX_ITER
-#define KM_MAX_ITER 64
+#define KM_MAX_ITER (KM_MAX_RULES + 2)
 #endif
 
 /* The robot's geometry, beams and control period are hal.h's (HAL_*),

@@ -14,7 +14,7 @@
  *     on any error; INVAL for n or algo out of range; RANGE whenever an
  *     input is NaN or infinite; NOFIRE exactly when every hi is zero (inputs
  *     in the contract 0 <= lo <= hi, finite); RANGE for such inputs only
- *     when the sums may overflow; NOCONV only where n + 2 >= KM_MAX_ITER
+ *     when the sums may overflow; NOCONV only where n + 2 > KM_MAX_ITER
  *     (a step of KM or EKM that does not stop moves the switch point);
  *   - accepted: y_l <= y_r, both finite, switch points 0..n; and where
  *     every nonzero |c|, lo, hi lies in [2^-58, 2^58] (no product or sum
@@ -230,10 +230,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         sum_h += (double)hi[i];
     }
     /* Every KM or EKM step that does not stop moves the switch point, one
-     * way after the first (docs/km.md): at most about n + 2 steps per end.
-     * So NOCONV, documented, can only come where n + 2 >= KM_MAX_ITER
-     * (seen: n = 230 took 129 to 256 steps; tests/fuzz/km/findings/). */
-    FUZZ_CHECK(err != IT2_E_NOCONV || n + 2 >= KM_MAX_ITER,
+     * way after the first (docs/km.md): at most n + 2 steps per end, so
+     * NOCONV means a broken invariant unless a build lowers KM_MAX_ITER
+     * (seen before the bound was KM_MAX_RULES + 2: n = 230 took 129 to 256
+     * steps; tests/fuzz/km/crashes-fixed/). */
+    FUZZ_CHECK(err != IT2_E_NOCONV || n + 2 > KM_MAX_ITER,
                "KM_MAX_ITER hit with n %zu < KM_MAX_ITER (algo %u)", n, algo);
     FUZZ_CHECK((err == IT2_E_NOFIRE) == !fired, "NOFIRE %d with a rule fired %d", err, fired);
     if (err == IT2_E_RANGE) {
