@@ -21,18 +21,6 @@ int main(void);
 
 #define CPACR (*(volatile uint32_t *)0xE000ED88u)
 
-static const char *fail_msg;
-static uint32_t fail_a, fail_b;
-
-/* Record the first failed check of a test; the test goes on. */
-#define CHECK(cond, a, b)                                                  \
-    do {                                                                   \
-        if (!(cond) && !fail_msg) {                                        \
-            fail_msg = #cond;                                              \
-            fail_a = (uint32_t)(a);                                        \
-            fail_b = (uint32_t)(b);                                        \
-        }                                                                  \
-    } while (0)
 
 static volatile uint32_t data_word = 0x600DF00Du;
 static volatile uint32_t bss_words[64];
@@ -43,46 +31,46 @@ static void test_startup_copies_data_zeroes_bss_and_enables_the_fpu(void)
     for (size_t i = 0; i < 64; i++) {
         nonzero += bss_words[i] != 0u;
     }
-    CHECK(data_word == 0x600DF00Du, data_word, 0x600DF00Du);
-    CHECK(nonzero == 0u, nonzero, 0);
-    CHECK((CPACR & (0xFu << 20)) == (0xFu << 20), CPACR, 0xFu << 20);
+    HARNESS_CHECK(data_word == 0x600DF00Du, data_word, 0x600DF00Du);
+    HARNESS_CHECK(nonzero == 0u, nonzero, 0);
+    HARNESS_CHECK((CPACR & (0xFu << 20)) == (0xFu << 20), CPACR, 0xFu << 20);
 }
 
 static void test_flash_erase_sets_every_word_of_the_slot_to_ones(void)
 {
-    CHECK(board_flash_erase(1) == IT2_OK, 0, 0);
+    HARNESS_CHECK(board_flash_erase(1) == IT2_OK, 0, 0);
     const uint32_t *w = board_flash_slot(1);
     size_t bad = 0;
     for (size_t i = 0; i < board_flash_slot_size() / 4u; i++) {
         bad += w[i] != BOARD_FLASH_ERASED;
     }
-    CHECK(bad == 0u, bad, 0);
-    CHECK(board_flash_slot_size() == 16384u, board_flash_slot_size(), 16384u);
+    HARNESS_CHECK(bad == 0u, bad, 0);
+    HARNESS_CHECK(board_flash_slot_size() == 16384u, board_flash_slot_size(), 16384u);
 }
 
 static void test_flash_programming_only_clears_bits(void)
 {
     uint32_t a = 0x12345678u, b = 0x12340000u, c = 0x00000001u;
-    CHECK(board_flash_erase(0) == IT2_OK, 0, 0);
-    CHECK(board_flash_program(0, 5, &a, 1) == IT2_OK, 0, 0);
-    CHECK(board_flash_slot(0)[5] == a, board_flash_slot(0)[5], a);
+    HARNESS_CHECK(board_flash_erase(0) == IT2_OK, 0, 0);
+    HARNESS_CHECK(board_flash_program(0, 5, &a, 1) == IT2_OK, 0, 0);
+    HARNESS_CHECK(board_flash_slot(0)[5] == a, board_flash_slot(0)[5], a);
     /* Clearing more bits of a programmed word works ... */
-    CHECK(board_flash_program(0, 5, &b, 1) == IT2_OK, 0, 0);
-    CHECK(board_flash_slot(0)[5] == b, board_flash_slot(0)[5], b);
+    HARNESS_CHECK(board_flash_program(0, 5, &b, 1) == IT2_OK, 0, 0);
+    HARNESS_CHECK(board_flash_slot(0)[5] == b, board_flash_slot(0)[5], b);
     /* ... setting one back does not: the cell keeps old AND new. */
-    CHECK(board_flash_program(0, 5, &c, 1) == IT2_E_IO, 0, 0);
-    CHECK(board_flash_slot(0)[5] == (b & c), board_flash_slot(0)[5], b & c);
-    CHECK(board_flash_slot(0)[4] == BOARD_FLASH_ERASED, board_flash_slot(0)[4], 0);
-    CHECK(board_flash_slot(0)[6] == BOARD_FLASH_ERASED, board_flash_slot(0)[6], 0);
+    HARNESS_CHECK(board_flash_program(0, 5, &c, 1) == IT2_E_IO, 0, 0);
+    HARNESS_CHECK(board_flash_slot(0)[5] == (b & c), board_flash_slot(0)[5], b & c);
+    HARNESS_CHECK(board_flash_slot(0)[4] == BOARD_FLASH_ERASED, board_flash_slot(0)[4], 0);
+    HARNESS_CHECK(board_flash_slot(0)[6] == BOARD_FLASH_ERASED, board_flash_slot(0)[6], 0);
 }
 
 static void test_flash_refuses_a_write_past_the_slot(void)
 {
     uint32_t w[2] = { 0, 0 };
     size_t n = board_flash_slot_size() / 4u;
-    CHECK(board_flash_program(0, n - 1, w, 2) == IT2_E_INVAL, 0, 0);
-    CHECK(board_flash_program(2, 0, w, 1) == IT2_E_INVAL, 0, 0);
-    CHECK(board_flash_erase(2) == IT2_E_INVAL, 0, 0);
+    HARNESS_CHECK(board_flash_program(0, n - 1, w, 2) == IT2_E_INVAL, 0, 0);
+    HARNESS_CHECK(board_flash_program(2, 0, w, 1) == IT2_E_INVAL, 0, 0);
+    HARNESS_CHECK(board_flash_erase(2) == IT2_E_INVAL, 0, 0);
 }
 
 static struct it2_app app;
@@ -108,12 +96,12 @@ static void test_parameters_saved_to_flash_load_back_bit_for_bit(void)
     board_flash_erase(1);
     make_app(3u);
     memcpy(&saved, app.agent.model.params, sizeof saved);
-    CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    HARNESS_CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
     make_app(4u); /* other weights */
-    CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) != 0, 0, 0);
+    HARNESS_CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) != 0, 0, 0);
     int err = it2_app_load(&app, blob, sizeof blob);
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
 }
 
 static void test_a_damaged_newest_copy_loads_the_one_before(void)
@@ -121,17 +109,17 @@ static void test_a_damaged_newest_copy_loads_the_one_before(void)
     uint32_t seq = 0, zero = 0;
     make_app(5u);
     memcpy(&saved, app.agent.model.params, sizeof saved);
-    CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    HARNESS_CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
     make_app(6u);
-    CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    HARNESS_CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
     int newest = mcu_params_newest(&seq);
     /* Clearing bits is what a failing cell does; the CRC must see it. */
     board_flash_program((unsigned)newest, 40, &zero, 1);
     make_app(7u);
     int err = it2_app_load(&app, blob, sizeof blob);
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
-    CHECK(mcu_params_newest(&seq) != newest, newest, 0);
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
+    HARNESS_CHECK(mcu_params_newest(&seq) != newest, newest, 0);
 }
 
 static void test_clock_runs_forward_at_its_rate_across_many_ticks(void)
@@ -143,13 +131,13 @@ static void test_clock_runs_forward_at_its_rate_across_many_ticks(void)
         backwards += now < prev;
         prev = now;
     }
-    CHECK(backwards == 0u, backwards, 0);
-    CHECK(hz == 25000000u, hz, 25000000u);
+    HARNESS_CHECK(backwards == 0u, backwards, 0);
+    HARNESS_CHECK(hz == 25000000u, hz, 25000000u);
     uint64_t u0 = hal_time_us();
     while (hal_time_us() - u0 < 3000u) {
     }
     uint64_t du = hal_time_us() - u0;
-    CHECK(du >= 3000u && du < 5000u, du, 3000);
+    HARNESS_CHECK(du >= 3000u && du < 5000u, du, 3000);
 }
 
 /* A frame of known size, touched to its deepest word. */
@@ -169,8 +157,8 @@ static void test_stack_painting_sees_a_deep_frame(void)
     size_t before = mcu_stack_used();
     deep(&sink);
     size_t after = mcu_stack_used();
-    CHECK(after >= before && after >= 1536u, after, before);
-    CHECK(after < mcu_stack_size(), after, mcu_stack_size());
+    HARNESS_CHECK(after >= before && after >= 1536u, after, before);
+    HARNESS_CHECK(after < mcu_stack_size(), after, mcu_stack_size());
 }
 
 struct board_case {
@@ -241,8 +229,8 @@ static void test_ethernet_packets_come_out_as_uart_bytes_in_order(void)
         }
         got++;
     }
-    CHECK(got == sizeof a + sizeof b, got, sizeof a + sizeof b);
-    CHECK(bad == 0u, bad, first_bad);
+    HARNESS_CHECK(got == sizeof a + sizeof b, got, sizeof a + sizeof b);
+    HARNESS_CHECK(bad == 0u, bad, first_bad);
     eth_mac_write(ETH_MAC_MII_DATA, 0x3000u);
     eth_mac_write(ETH_MAC_MII_ACC, (1u << 11) | (0u << 6) | 2u | 1u);
 }
@@ -270,20 +258,9 @@ int main(void)
     board_init();
     harness_begin(sizeof cases / sizeof cases[0]);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        fail_msg = NULL;
         harness_start(cases[i].name);
         cases[i].run();
-        if (fail_msg) {
-            harness_put("  check failed: ");
-            harness_put(fail_msg);
-            harness_put(" (");
-            harness_put_hex(fail_a);
-            harness_put(", ");
-            harness_put_hex(fail_b);
-            harness_put(")");
-            harness_eol();
-        }
-        harness_result(cases[i].name, fail_msg == NULL);
+        harness_finish(cases[i].name);
     }
     harness_end();
 }

@@ -8,6 +8,8 @@ static char line[160];
 static unsigned line_n;
 static unsigned run_n, failed_n;
 static const char *failed[MAX_FAILED];
+static const char *check_what; /* the running test's first failed check */
+static uint32_t check_a, check_b;
 
 void harness_put(const char *s)
 {
@@ -72,6 +74,7 @@ void harness_begin(unsigned n)
 
 void harness_start(const char *name)
 {
+    check_what = 0;
     harness_put("[ RUN      ] ");
     harness_line(name);
 }
@@ -85,6 +88,30 @@ void harness_result(const char *name, int ok)
         failed[failed_n] = name;
     }
     failed_n += !ok;
+}
+
+void harness_check_failed(const char *what, uint32_t a, uint32_t b)
+{
+    if (!check_what) {
+        check_what = what;
+        check_a = a;
+        check_b = b;
+    }
+}
+
+void harness_finish(const char *name)
+{
+    if (check_what) {
+        harness_put("  check failed: ");
+        harness_put(check_what);
+        harness_put(" (");
+        harness_put_hex(check_a);
+        harness_put(", ");
+        harness_put_hex(check_b);
+        harness_put(")");
+        harness_eol();
+    }
+    harness_result(name, check_what == 0);
 }
 
 void harness_end(void)

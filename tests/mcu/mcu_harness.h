@@ -24,6 +24,21 @@ void harness_put_i32(int32_t v);
 void harness_put_hex(uint32_t v);
 void harness_eol(void);
 
+/* A check that records the first failure of the running test, its
+ * condition's text and two values, and lets the test go on (a test image
+ * has no longjmp-based runner). harness_finish reports it. */
+#define HARNESS_CHECK(cond, a, b)                                          \
+    do {                                                                   \
+        if (!(cond)) {                                                     \
+            harness_check_failed(#cond, (uint32_t)(a), (uint32_t)(b));     \
+        }                                                                  \
+    } while (0)
+void harness_check_failed(const char *what, uint32_t a, uint32_t b);
+
+/* "  check failed: COND (A, B)" for the first failed HARNESS_CHECK since
+ * harness_start, if any, then harness_result on whether one failed. */
+void harness_finish(const char *name);
+
 /* The summary lines, then exit with the number of failures. */
 void harness_end(void) __attribute__((noreturn));
 

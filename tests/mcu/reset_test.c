@@ -53,38 +53,6 @@ static BOARD_NOINIT struct reset_state st;
 static struct it2_app app;
 static uint8_t scratch[64];
 static uint32_t cut_left; /* bytes the flash takes before the power goes; 0: no cut */
-static const char *fail_msg;
-static uint32_t fail_a, fail_b;
-
-#define CHECK(cond, a, b)                                                  \
-    do {                                                                   \
-        if (!(cond) && !fail_msg) {                                        \
-            fail_msg = #cond;                                              \
-            fail_a = (uint32_t)(a);                                        \
-            fail_b = (uint32_t)(b);                                        \
-        }                                                                  \
-    } while (0)
-
-static void start(const char *name)
-{
-    fail_msg = NULL;
-    harness_start(name);
-}
-
-static void result(const char *name)
-{
-    if (fail_msg) {
-        harness_put("  check failed: ");
-        harness_put(fail_msg);
-        harness_put(" (");
-        harness_put_hex(fail_a);
-        harness_put(", ");
-        harness_put_hex(fail_b);
-        harness_put(")");
-        harness_eol();
-    }
-    harness_result(name, fail_msg == NULL);
-}
 
 static __attribute__((noreturn)) void reset_core(void)
 {
@@ -190,22 +158,22 @@ static __attribute__((noreturn)) int hang_update(void *net, const float x[IT2_N_
 static void first_start(void)
 {
     harness_begin(RESET_TESTS);
-    start("first_start_reads_as_a_power_on");
-    CHECK(board_reset_cause() == BOARD_RESET_POWER, board_reset_cause(), BOARD_RESET_POWER);
-    result("first_start_reads_as_a_power_on");
+    harness_start("first_start_reads_as_a_power_on");
+    HARNESS_CHECK(board_reset_cause() == BOARD_RESET_POWER, board_reset_cause(), BOARD_RESET_POWER);
+    harness_finish("first_start_reads_as_a_power_on");
 
-    start("a_save_loads_back");
+    harness_start("a_save_loads_back");
     board_flash_erase(0);
     board_flash_erase(1);
     setup();
     learn(20);
     memcpy(st.a, params(), sizeof st.a);
-    CHECK(save() == IT2_OK, 0, 0);
+    HARNESS_CHECK(save() == IT2_OK, 0, 0);
     learn(5);
     int err = load();
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(holds(st.a), 0, 0);
-    result("a_save_loads_back");
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(holds(st.a), 0, 0);
+    harness_finish("a_save_loads_back");
 
     learn(20);
     harness_line("reset_test: the power goes 1000 bytes into the next save (SYSRESETREQ)");
@@ -217,29 +185,29 @@ static void first_start(void)
 
 static void after_the_cut(void)
 {
-    start("a_reset_request_reads_as_neither_power_on_nor_watchdog");
-    CHECK(board_reset_cause() == BOARD_RESET_OTHER, board_reset_cause(), BOARD_RESET_OTHER);
-    result("a_reset_request_reads_as_neither_power_on_nor_watchdog");
+    harness_start("a_reset_request_reads_as_neither_power_on_nor_watchdog");
+    HARNESS_CHECK(board_reset_cause() == BOARD_RESET_OTHER, board_reset_cause(), BOARD_RESET_OTHER);
+    harness_finish("a_reset_request_reads_as_neither_power_on_nor_watchdog");
 
-    start("power_cut_in_a_save_boots_with_the_last_good_copy");
+    harness_start("power_cut_in_a_save_boots_with_the_last_good_copy");
     setup();
-    CHECK(!holds(st.a), 0, 0); /* the seed's weights until it loads */
+    HARNESS_CHECK(!holds(st.a), 0, 0); /* the seed's weights until it loads */
     int err = load();
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(holds(st.a), 0, 0);
-    result("power_cut_in_a_save_boots_with_the_last_good_copy");
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(holds(st.a), 0, 0);
+    harness_finish("power_cut_in_a_save_boots_with_the_last_good_copy");
 
-    start("learning_resumes_from_it");
+    harness_start("learning_resumes_from_it");
     learn(10);
-    CHECK(!holds(st.a), 0, 0);
+    HARNESS_CHECK(!holds(st.a), 0, 0);
     memcpy(st.c, params(), sizeof st.c);
     err = save();
-    CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(err == IT2_OK, err, 0);
     setup();
     err = load();
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(holds(st.c), 0, 0);
-    result("learning_resumes_from_it");
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(holds(st.c), 0, 0);
+    harness_finish("learning_resumes_from_it");
 
     harness_line("reset_test: watchdog armed (20 ms), then a control step hangs");
     harness_save(&st.h);
@@ -253,35 +221,35 @@ static void after_the_cut(void)
 
 static void after_the_watchdog(void)
 {
-    start("a_hang_in_a_control_step_is_reset_by_the_watchdog");
-    CHECK(board_reset_cause() == BOARD_RESET_WATCHDOG, board_reset_cause(),
+    harness_start("a_hang_in_a_control_step_is_reset_by_the_watchdog");
+    HARNESS_CHECK(board_reset_cause() == BOARD_RESET_WATCHDOG, board_reset_cause(),
           BOARD_RESET_WATCHDOG);
-    result("a_hang_in_a_control_step_is_reset_by_the_watchdog");
+    harness_finish("a_hang_in_a_control_step_is_reset_by_the_watchdog");
 
-    start("after_the_watchdog_reset_the_last_good_copy_loads");
+    harness_start("after_the_watchdog_reset_the_last_good_copy_loads");
     setup();
     int err = load();
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(holds(st.c), 0, 0);
-    result("after_the_watchdog_reset_the_last_good_copy_loads");
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(holds(st.c), 0, 0);
+    harness_finish("after_the_watchdog_reset_the_last_good_copy_loads");
 
     /* Learning, then waiting three watchdog periods kicking it: no reset. */
-    start("the_run_goes_on_with_the_watchdog_kicked");
+    harness_start("the_run_goes_on_with_the_watchdog_kicked");
     board_watchdog_start(RESET_WDOG_MS);
     learn(10);
-    CHECK(!holds(st.c), 0, 0);
+    HARNESS_CHECK(!holds(st.c), 0, 0);
     uint64_t t0 = hal_time_us();
     while (hal_time_us() - t0 < 3u * 1000u * RESET_WDOG_MS) {
         board_watchdog_kick();
     }
     memcpy(st.a, params(), sizeof st.a);
     err = save();
-    CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(err == IT2_OK, err, 0);
     setup();
     err = load();
-    CHECK(err == IT2_OK, err, 0);
-    CHECK(holds(st.a), 0, 0);
-    result("the_run_goes_on_with_the_watchdog_kicked");
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(holds(st.a), 0, 0);
+    harness_finish("the_run_goes_on_with_the_watchdog_kicked");
     harness_end();
 }
 

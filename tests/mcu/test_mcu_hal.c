@@ -1110,28 +1110,36 @@ static void test_save_flag_stores_every_episode_that_learned_and_the_end(void **
  * CONFIG, stops the motors first, loads the stored copy and answers the
  * frames that follow. They are greedy, so the copy it stores at the end
  * is what it loaded: the first episode's, bit for bit. */
-static void test_a_reset_in_a_run_resumes_it_from_the_last_stored_copy(void **state)
+/* A run with MCU_CFG_SAVE: episode 0 (10 steps, stored), `before` frames
+ * of episode 1, the reset (once all of that is read), then episode 2 of
+ * `after` steps (greedy if `eval`) and the end, queued for the image that
+ * comes back. Returns once the first image is reset. */
+static void run_until_a_reset_in_episode_1(int before, int after, int eval)
 {
     jmp_buf reset;
-    struct tx_seen t;
-    size_t n = 0;
-    uint32_t seq = 0;
-    static uint8_t first[4096];
-    (void)state;
     rx_run_config(MCU_CFG_SAVE, 5000);
     rx_episode(0, 10, 0);
-    for (int s = 0; s < 4; s++) {
+    for (int s = 0; s < before; s++) {
         struct hal_frame f = run_frame(1, s, 0, 0);
         rx_frame(&f);
     }
-    /* the reset comes once the first episode and 4 frames are read */
     mcu_fake_reset_after_rx(mcu_fake_rx_queued(), &reset);
-    rx_episode(2, 6, 1);
+    rx_episode(2, after, eval);
     rx_done();
     if (setjmp(reset) == 0) {
         mcu_app_main();
         fail_msg("the run ended before the reset");
     }
+}
+
+static void test_a_reset_in_a_run_resumes_it_from_the_last_stored_copy(void **state)
+{
+    struct tx_seen t;
+    size_t n = 0;
+    uint32_t seq = 0;
+    static uint8_t first[4096];
+    (void)state;
+    run_until_a_reset_in_episode_1(4, 6, 1);
     assert_true(mcu_params_newest(&seq) >= 0);
     assert_int_equal(seq, 1);
     const uint8_t *p = stored_params(&n);
@@ -1162,23 +1170,10 @@ static void test_a_reset_in_a_run_resumes_it_from_the_last_stored_copy(void **st
  * its next episode is stored in turn. */
 static void test_a_resumed_run_goes_on_learning_and_storing(void **state)
 {
-    jmp_buf reset;
     struct tx_seen t;
     uint32_t seq = 0;
     (void)state;
-    rx_run_config(MCU_CFG_SAVE, 5000);
-    rx_episode(0, 10, 0);
-    for (int s = 0; s < 3; s++) {
-        struct hal_frame f = run_frame(1, s, 0, 0);
-        rx_frame(&f);
-    }
-    mcu_fake_reset_after_rx(mcu_fake_rx_queued(), &reset);
-    rx_episode(2, 10, 0);
-    rx_done();
-    if (setjmp(reset) == 0) {
-        mcu_app_main();
-        fail_msg("the run ended before the reset");
-    }
+    run_until_a_reset_in_episode_1(3, 10, 0);
     mcu_fake_tx_clear();
     mcu_fake_set_reset_cause(BOARD_RESET_OTHER);
     assert_int_equal(mcu_app_main(), 0);
