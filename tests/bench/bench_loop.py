@@ -25,19 +25,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def stats(v):
-    v = sorted(v)
-    n = len(v)
-
-    def q(p):
-        pos = p * (n - 1)
-        i = int(pos)
-        f = pos - i
-        return v[i] + f * (v[i + 1] - v[i]) if i + 1 < n else v[-1]
-
-    return {"median": q(0.5), "q1": q(0.25), "q3": q(0.75), "min": v[0], "max": v[-1], "reps": n}
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from paper.stats import quantiles  # noqa: E402
 
 
 def url():
@@ -74,7 +63,7 @@ def main():
     pp = json.loads(out)
     row = {"section": "loop", "name": "lcm_pingpong", "n": 0, "unit": "per_s",
            "size": fsize, "reply_size": csize}
-    row.update(stats(pp["trips_per_s"]))
+    row.update(quantiles(pp["trips_per_s"]))
     rows.append(row)
 
     sim = []
@@ -87,7 +76,7 @@ def main():
             return 1
         sim.append(float(m.group(1)))
     row = {"section": "loop", "name": "sim_trivial_responder", "n": 0, "unit": "per_s"}
-    row.update(stats(sim))
+    row.update(quantiles(sim))
     rows.append(row)
 
     loop, frames = [], 0
@@ -105,7 +94,7 @@ def main():
             loop.append(frames / dt)
     row = {"section": "loop", "name": "closed_loop_it2fnn_q", "n": a.episodes, "unit": "per_s",
            "frames": frames}
-    row.update(stats(loop))
+    row.update(quantiles(loop))
     rows.append(row)
 
     print("loop rates (median [min, max] of %d reps; per second of wall time):" % a.reps)

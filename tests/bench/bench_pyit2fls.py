@@ -11,28 +11,18 @@ docs/km.md's measure: |y - y_ours| <= tol * max(|y_ours|, max |c|).
 Exit 1 when a case disagrees (the rows are still written)."""
 import argparse
 import json
-import statistics
+import os
 import sys
 import time
 
 import numpy as np
 import pyit2fls
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "tools"))
+from paper.stats import quantiles  # noqa: E402
+
 SUBRUNS = 5  # bench.h's BENCH_SUBRUNS
-
-
-def quantiles(v):
-    v = sorted(v)
-    n = len(v)
-
-    def q(p):
-        pos = p * (n - 1)
-        i = int(pos)
-        f = pos - i
-        return v[i] + f * (v[i + 1] - v[i]) if i + 1 < n else v[-1]
-
-    return {"median": q(0.5), "q1": q(0.25), "q3": q(0.75),
-            "min": v[0], "max": v[-1], "reps": n}
 
 
 def main():

@@ -85,3 +85,19 @@ def wilson(k, n, z=Z975):
     lo = 0.0 if k == 0 else max(0.0, centre - half)
     hi = 1.0 if k == n else min(1.0, centre + half)
     return k / n, lo, hi
+
+
+def quantiles(v):
+    """Median, quartiles (linear interpolation between order statistics),
+    range and count of repeated measurements, as make bench reports them."""
+    v = sorted(v)
+    n = len(v)
+
+    def q(p):
+        pos = p * (n - 1)
+        i = int(pos)
+        f = pos - i
+        return v[i] + f * (v[i + 1] - v[i]) if i + 1 < n else v[-1]
+
+    return {"median": q(0.5), "q1": q(0.25), "q3": q(0.75),
+            "min": v[0], "max": v[-1], "reps": n}
