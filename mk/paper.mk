@@ -52,7 +52,7 @@ PAPER_JOBS  = $(if $(JOBS),--jobs $(JOBS))
 SWEEP_RAY   = $(filter ray,$(SWEEP_ENGINE))
 PAPER_ENGINE = $(if $(SWEEP_RAY),--engine ray $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS)))
 PAPER_TEST  := $(HOST)/tests/paper-tests
-PAPER_SRCS  := $(sort $(wildcard tools/paper/*.py tests/paper/*.py)) tools/sweep tools/planner tools/figures tools/mapgen tools/curriculum
+PAPER_SRCS  := $(sort $(wildcard tools/paper/*.py tests/paper/*.py)) tools/sweep tools/planner tools/figures tools/mapgen tools/curriculum tools/zeroshot
 
 TESTS_SIL += $(PAPER_TEST)
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Smoke tests of the paper-reproduction tooling (tools/planner, tools/sweep,
-tools/figures, tools/paper/): the planner against hand-computed lengths, an
+tools/figures, tools/zeroshot, tools/paper/): the planner against hand-computed lengths, an
 independent clearance check and a grid search; the statistics against
 printed tables; the summary on made-up results whose answers are worked out
 here (settings kept apart by config_id); a real sweep (2 algorithms x 2
@@ -187,6 +187,115 @@ def test_curriculum_trains_one_network_over_generated_maps_then_evaluates_it_zer
     assert rc == 0, err
     zs = json.load(open(os.path.join(TMP, "zs", "result.json")))
     assert zs["episodes"] == [] and zs["eval"]["outcome"] in ("goal", "collision", "timeout")
+
+
+ZS = os.path.join(TMP, "zeroshot")
+ZS_ARGS = ["--algo", "it2fnn-q", "--seeds", "1", "--out", ZS, "--train-maps", "2",
+           "--episodes-per-map", "2", "--eval-maps", "1-2", "--shipped", "maps/default.json"]
+ZS_MAPS = ("gen-1", "gen-2", "default")
+ZS_LOCK = threading.Lock()
+
+
+def zeroshot_once():
+    """The study of ZS_ARGS, run once: its stdout the first time, else None."""
+    with ZS_LOCK:
+        if not os.path.exists(os.path.join(ZS, "summary.json")):
+            rc, so, se = tool("zeroshot", *ZS_ARGS, timeout=600)
+            assert rc == 0, "zeroshot exit %d\n%s%s" % (rc, so, se)
+            return so
+    return None
+
+
+@case
+def test_zeroshot_trains_a_curriculum_per_seed_and_evaluates_it_on_every_map():
+    so = zeroshot_once()
+    if so is not None:
+        assert "1 curricula and 3 evaluations to run" in so, so
+    cur = json.load(open(os.path.join(ZS, "seed1", "curriculum", "result.json")))
+    assert [m["seed"] for m in cur["maps"]] == [1001000, 1001001]
+    assert all(len(m["episodes"]) == 2 for m in cur["maps"])
+    for key in ZS_MAPS:
+        r = sweep.load_result(os.path.join(ZS, "seed1", "eval", key, "result.json"), episodes=0)
+        assert r is not None and r["complete"], key
+        assert r["params_sha256"] == cur["params_sha256"], key
+        m = os.path.join(ZS, "maps", key, "map.json")
+        assert r["map_sha256"] == __import__("hashlib").sha256(open(m, "rb").read()).hexdigest()
+        assert os.path.exists(os.path.join(ZS, "maps", key, "shortest.json")), key
+    held = json.load(open(os.path.join(ZS, "maps", "gen-1", "map.json")))
+    assert held["name"] == "gen-1"
+
+
+@case
+def test_zeroshot_summary_counts_every_evaluation_with_its_interval_and_provenance():
+    zeroshot_once()
+    doc = json.load(open(os.path.join(ZS, "summary.json")))
+    assert doc["command"][0] == "tools/zeroshot" and doc["settings"]["train_maps"] == 2
+    (p,) = doc["policies"]
+    assert p["training"]["episodes"] == 4 and p["training"]["config"]["curriculum"]["maps"] == 2
+    assert [e["map"] for e in p["evals"]] == list(ZS_MAPS)
+    outcomes = [json.load(open(os.path.join(ZS, "seed1", "eval", k, "result.json")))["eval"]["outcome"]
+                for k in ZS_MAPS]
+    g = doc["overall"]["generated"]
+    assert g["runs"] == 2 and g["goal"] == outcomes[:2].count("goal")
+    assert g["collisions"] == outcomes[:2].count("collision")
+    assert g["timeouts"] == outcomes[:2].count("timeout")
+    assert (g["goal_rate"], g["goal_lo"], g["goal_hi"]) == stats.wilson(g["goal"], 2)
+    assert doc["overall"]["shipped"]["default"]["goal"] == (outcomes[2] == "goal")
+    for e in p["evals"]:
+        assert len(e["params_sha256"]) == 64 and len(e["map_sha256"]) == 64 and e["config_id"]
+        if e["outcome"] == "goal":
+            assert math.isclose(e["path_ratio"], e["path_length_m"] / e["shortest_m"], rel_tol=1e-5)
+    md = open(os.path.join(ZS, "summary.md")).read()
+    assert "| seed 1 | %s |" % p["params_sha256"][:12] in md and "| **all 1** |" in md, md
+
+
+@case
+def test_zeroshot_run_again_runs_nothing_and_rewrites_the_same_summary():
+    zeroshot_once()
+    with ZS_LOCK:
+        before = mtimes(ZS)
+        summary = open(os.path.join(ZS, "summary.json")).read()
+        rc, so, se = tool("zeroshot", *ZS_ARGS)
+        assert rc == 0, se
+        assert "0 curricula and 0 evaluations to run (1 curricula done)" in so, so
+        assert mtimes(ZS) == before, "a finished run was run again"
+        assert open(os.path.join(ZS, "summary.json")).read() == summary
+
+
+@case
+def test_zeroshot_evaluates_again_only_a_partial_evaluation():
+    zeroshot_once()
+    with ZS_LOCK:
+        cut = os.path.join(ZS, "seed1", "eval", "gen-2", "result.json")
+        text = open(cut).read()
+        with open(cut, "w") as f:
+            f.write(text[:len(text) // 2])
+        before = mtimes(ZS)
+        rc, so, se = tool("zeroshot", *ZS_ARGS)
+        assert rc == 0, se
+        assert "0 curricula and 1 evaluations to run" in so, so
+        after = mtimes(ZS)
+        changed = sorted(k for k in after if after[k] != before.get(k))
+        assert changed == [os.path.join("seed1", "eval", "gen-2", "result.json")], changed
+        assert open(cut).read() == text, "the same run gives the same bytes"
+
+
+@case
+def test_zeroshot_refuses_a_bad_option_and_other_settings_in_its_dir_before_any_run():
+    out = os.path.join(TMP, "zs-bad")
+    rc, so, se = tool("zeroshot", "--algo", "it2fnn-q", "--seeds", "1", "--out", out,
+                      "--no-such-option", "3")
+    assert rc == 2 and len(se.strip().splitlines()) == 1 and "no-such-option" in se, (rc, se)
+    assert not os.path.exists(out), "wrote before refusing"
+    zeroshot_once()
+    with ZS_LOCK:
+        before = mtimes(ZS)
+        rc, so, se = tool("zeroshot", *ZS_ARGS[:-4], "--train-maps", "3", *ZS_ARGS[-4:])
+    assert rc == 2 and "other settings" in se and len(se.strip().splitlines()) == 1, (rc, se)
+    assert mtimes(ZS) == before
+    rc, _, se = tool("zeroshot", "--algo", "it2fnn-q", "--seeds", "1", "--out", out,
+                     "--eval-maps", "1000000")
+    assert rc == 2 and "below 1,000,000" in se, (rc, se)
 
 
 @case
