@@ -281,6 +281,25 @@ def test_zeroshot_evaluates_again_only_a_partial_evaluation():
 
 
 @case
+def test_zeroshot_paths_draws_one_panel_per_run_not_at_the_goal():
+    zeroshot_once()
+    copy = os.path.join(TMP, "zs-paths")
+    with ZS_LOCK:
+        shutil.copytree(ZS, copy)
+    doc = json.load(open(os.path.join(copy, "summary.json")))
+    for e in doc["policies"][0]["evals"][:2]:    # as if two runs had timed out
+        e["outcome"], e["steps"] = "timeout", 2000
+    with open(os.path.join(copy, "summary.json"), "w") as f:
+        json.dump(doc, f)
+    png = os.path.join(TMP, "zs-paths.png")
+    rc, so, se = tool("zeroshot", "paths", copy, "--out", png)
+    assert rc == 0, se
+    assert "2 paths drawn" in so, so
+    with open(png, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+@case
 def test_zeroshot_refuses_a_bad_option_and_other_settings_in_its_dir_before_any_run():
     out = os.path.join(TMP, "zs-bad")
     rc, so, se = tool("zeroshot", "--algo", "it2fnn-q", "--seeds", "1", "--out", out,
