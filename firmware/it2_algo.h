@@ -9,8 +9,9 @@ enum it2_algo {
     IT2_ALGO_IT2FNN_Q = 1, /* "it2fnn-q": the interval type-2 FNN */
     IT2_ALGO_FNN_Q = 2,    /* "fnn-q": the type-1 FNN baseline */
     IT2_ALGO_BP_Q = 3,     /* "bp-q": the MLP baseline */
+    IT2_ALGO_FNN_Q81 = 4,  /* "fnn-q81": the type-1 FNN on the IT2FNN's sets */
 };
 
-#define IT2_ALGO_COUNT 3
+#define IT2_ALGO_COUNT 4
 
 #endif /* IT2_ALGO_H */

@@ -50,6 +50,16 @@
 #define FNN_RULES FNN_SETS
 #endif
 
+/* FNN-Q81, the type-1 control of the IT2FNN (--algo fnn-q81): FNN-Q's
+ * network with the IT2FNN's sets per input (3: 81 rules), so that type-1
+ * against type-2 is the only difference. It runs in FNN-Q's storage. */
+#define FNN_Q81_SETS IT2_SETS
+#if FNN_RULE_BASE == IT2_RULES_GRID
+#define FNN_Q81_RULES (FNN_Q81_SETS * FNN_Q81_SETS * FNN_Q81_SETS * FNN_Q81_SETS)
+#else
+#define FNN_Q81_RULES FNN_Q81_SETS
+#endif
+
 /* BP-Q baseline: hidden tanh units of the 4-H-5 perceptron. */
 #ifndef MLP_HIDDEN
 #define MLP_HIDDEN 16
@@ -145,7 +155,7 @@
 #define IT2_SHIELD_MARGIN_M 0.1f
 #endif
 
-/* Host builds carry the two baselines; the MCU image sets this to 0 and
+/* Host builds carry the baselines; the MCU image sets this to 0 and
  * carries IT2FNN-Q alone (FNN-Q's 1296 rules need 26 KiB of weights). */
 #ifndef IT2_WITH_BASELINES
 #define IT2_WITH_BASELINES 1
@@ -159,6 +169,9 @@
 #endif
 #if IT2_SETS < 1 || FNN_SETS < 1
 #error "need at least one set per input"
+#endif
+#if FNN_Q81_SETS > FNN_SETS
+#error "FNN-Q81 runs in FNN-Q's storage: FNN_SETS must be at least IT2_SETS"
 #endif
 
 #endif /* IT2_CONFIG_H */

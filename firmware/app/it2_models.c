@@ -20,12 +20,12 @@ IT2_FITS_BLOB(it2fnn_params);
 #if IT2_WITH_BASELINES
 IT2_FITS_BLOB(fnn_params);
 IT2_FITS_BLOB(mlp_params);
-static struct fnn fnn_store;
+static struct fnn fnn_store; /* FNN-Q's or FNN-Q81's: one run has one */
 static struct mlp mlp_store;
 #endif
 
 static const char *const it2_algo_names[IT2_ALGO_COUNT + 1] = {
-    NULL, "it2fnn-q", "fnn-q", "bp-q",
+    NULL, "it2fnn-q", "fnn-q", "bp-q", "fnn-q81",
 };
 
 const char *it2_algo_name(enum it2_algo algo)
@@ -54,8 +54,8 @@ int it2_models_create(enum it2_algo algo, uint32_t seed, struct it2_model *model
         return IT2_OK;
     }
 #if IT2_WITH_BASELINES
-    if (algo == IT2_ALGO_FNN_Q) {
-        fnn_init(&fnn_store, &rng);
+    if (algo == IT2_ALGO_FNN_Q || algo == IT2_ALGO_FNN_Q81) {
+        (void)fnn_init(&fnn_store, algo, &rng); /* IT2_OK for these two */
         fnn_model(&fnn_store, model);
         return IT2_OK;
     }

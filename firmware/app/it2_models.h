@@ -12,8 +12,9 @@
  * IT2_E_INVAL for an algorithm this build lacks. */
 int it2_models_create(enum it2_algo algo, uint32_t seed, struct it2_model *model);
 
-/* The command-line name of algo ("it2fnn-q", "fnn-q", "bp-q"), or NULL for
- * no algorithm; the same names whether or not this build carries it. */
+/* The command-line name of algo ("it2fnn-q", "fnn-q", "bp-q", "fnn-q81"),
+ * or NULL for no algorithm; the same names whether or not this build
+ * carries it. */
 const char *it2_algo_name(enum it2_algo algo);
 
 /* The algorithm called name, or 0 for none (this build may still lack it:

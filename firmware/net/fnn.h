@@ -1,15 +1,19 @@
-/* Type-1 fuzzy neural network, the FNN-Q baseline (docs/model.md,
- * "Baselines"): the IT2FNN with type-1 Gaussian sets, FNN_SETS per input,
- * FNN_RULES product rules indexed as in it2_rules.h, and no type reduction:
- * Q_k = sum_r f_r w_kr / sum_r f_r. Same learning rates and refusal rule as
- * the IT2FNN. Host only in the default configuration (1296 rules, 26 KiB
+/* Type-1 fuzzy neural network, the FNN-Q and FNN-Q81 baselines
+ * (docs/model.md, "Baselines"): the IT2FNN with type-1 Gaussian sets and no
+ * type reduction, Q_k = sum_r f_r w_kr / sum_r f_r, product rules indexed
+ * as in it2_rules.h. FNN-Q has FNN_SETS sets per input (FNN_RULES rules),
+ * FNN-Q81 the IT2FNN's FNN_Q81_SETS (FNN_Q81_RULES); fnn_init picks one, and
+ * both use the storage of the larger. Same learning rates and refusal rule
+ * as the IT2FNN. Host only in the default configuration (1296 rules, 26 KiB
  * of weights). */
 #ifndef FNN_H
 #define FNN_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "it2_config.h"
+#include "it2_algo.h"
 #include "it2_err.h"
 #include "net/it2_rates.h"
 #include "common/it2_rng.h"
@@ -27,7 +31,8 @@ struct fnn_set {
     float sigma;  /* spread, >= the rates' sigma_min */
 };
 
-/* Parameters: everything that is learned and persisted, floats only. */
+/* Parameters: everything that is learned and persisted, floats only; sets
+ * j < net->sets and rules r < net->rules are in use, the rest stay 0. */
 struct fnn_params {
     struct fnn_set sets[IT2_N_IN][FNN_SETS]; /* set j of input i */
     float w[IT2_N_OUT][FNN_RULES];  /* consequent of rule r for output k */
@@ -36,26 +41,33 @@ struct fnn_params {
 struct fnn {
     struct fnn_params p;
     struct it2_rates rates;
+    enum it2_algo algo; /* IT2_ALGO_FNN_Q or IT2_ALGO_FNN_Q81 */
+    size_t sets;        /* sets per input of algo, <= FNN_SETS */
+    size_t rules;       /* rules of algo, <= FNN_RULES */
     /* Working state of the last x fired (fnn_fire). */
-    float grade[IT2_N_IN * FNN_SETS]; /* set j of input i at [i*FNN_SETS+j] */
+    float grade[IT2_N_IN * FNN_SETS]; /* set j of input i at [i*sets+j] */
     float fire[FNN_RULES];            /* firing of each rule, 0..1 */
     float fire_sum;                   /* sum of fire, > 0 after a forward */
     float fire_inv;                   /* 1 / fire_sum */
     uint32_t refused;                 /* updates refused as non-finite */
 };
 
-/* Gradient of one output Q_k with respect to every parameter. */
+/* Gradient of one output Q_k with respect to every parameter in use. */
 struct fnn_grad {
     float w[FNN_RULES];                      /* dQ_k / dw[k][r] */
     struct fnn_set sets[IT2_N_IN][FNN_SETS]; /* dQ_k / d(c, sigma) */
 };
 
-/* Sets of the spec (FNN_SETS 6: distance centres 0, 0.2, .., 1 sigma 0.1,
- * goal centres -1, -0.6, .., 1 sigma 0.2; other counts evenly spaced, sigma
- * half the spacing; FNN_SETS 3: the midpoints of the IT2 expertise sets'
- * centres with their sigma), weights uniform in [-0.01, 0.01) from rng in
- * the order w[0][0], w[0][1], .., the IT2FNN's rates, refused = 0. */
-void fnn_init(struct fnn *net, struct it2_rng *rng);
+/* The network of algo (IT2_ALGO_FNN_Q or IT2_ALGO_FNN_Q81) with its sets
+ * per input: IT2_EXPERT_SETS (3) sets are the type-1 counterparts of the
+ * IT2FNN's expertise sets, centre the midpoint of m1 and m2, same sigma;
+ * other counts are evenly spaced, sigma half the spacing (FNN-Q's 6: the
+ * spec's distance centres 0, 0.2, .., 1 sigma 0.1, goal centres -1, -0.6,
+ * .., 1 sigma 0.2). Weights uniform in [-0.01, 0.01) from rng in the order
+ * w[0][0], w[0][1], .., the IT2FNN's rates, refused = 0, the unused
+ * storage 0. Returns IT2_OK, or IT2_E_INVAL (net untouched) for another
+ * algo. */
+int fnn_init(struct fnn *net, enum it2_algo algo, struct it2_rng *rng);
 
 /* Grades (cut below FNN_GRADE_MIN) and rule firings at x into
  * net->grade, fire, fire_sum, fire_inv.
@@ -82,7 +94,7 @@ int fnn_update(struct fnn *net, const float x[IT2_N_IN], unsigned a,
                float target, float *td_error);
 
 /* Bind net to the agent's model interface: its calls and its parameters
- * (params = &net->p, a blob of that kind) under the name "fnn-q". */
+ * (params = &net->p, all of it, a blob of kind net->algo). */
 void fnn_model(struct fnn *net, struct it2_model *model);
 
 #endif /* FNN_H */

@@ -249,7 +249,7 @@ static void b_create(enum b_agent kind, struct b_model *b)
     }
 #if BENCH_BASELINES
     else if (kind == B_FNN) {
-        fnn_init(&b_fnn_net, &rng);
+        fnn_init(&b_fnn_net, IT2_ALGO_FNN_Q, &rng);
         fnn_model(&b_fnn_net, &b->m);
     } else {
         mlp_init(&b_mlp_net, &rng);

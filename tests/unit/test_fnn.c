@@ -1,6 +1,8 @@
-/* The type-1 FNN-Q baseline: initial sets, firing, the weighted average,
- * its gradient against a double-precision reference, and the learning step
- * with its floor and refusals. */
+/* The type-1 FNN-Q and FNN-Q81 baselines: initial sets, firing, the
+ * weighted average, its gradient against a double-precision reference, and
+ * the learning step with its floor and refusals. The size-independent
+ * behaviours run for both sizes (the name of the FNN-Q81 run ends in
+ * "(fnn-q81)"). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -12,35 +14,52 @@
 
 #include "net/fnn.h"
 #include "net/it2_set.h"
+#include "net/it2fnn.h"
 #include "model_checks.h"
 #include "net_fd.h"
 
-#define N_SET_PARAMS (2 * IT2_N_IN * FNN_SETS)
-#define N_PARAMS (N_SET_PARAMS + FNN_RULES)
+#define MAX_PARAMS (2 * IT2_N_IN * FNN_SETS + FNN_RULES)
+#define N_SET_PARAMS (2 * IT2_N_IN * net.sets) /* of the network in test */
+#define N_PARAMS (N_SET_PARAMS + net.rules)
 #define DIAGONAL (FNN_RULE_BASE == IT2_RULES_DIAGONAL)
 
 /* 26 KiB of weights: static, reinitialised by every test. */
 static struct fnn net;
 static struct fnn_grad grad;
-static double theta[N_PARAMS], gtheta[N_PARAMS], fd[N_PARAMS];
+static double theta[MAX_PARAMS], gtheta[MAX_PARAMS], fd[MAX_PARAMS];
+static enum it2_algo algo; /* the size in test, set by the test's setup */
+
+static int as_fnn_q(void **state)
+{
+    (void)state;
+    algo = IT2_ALGO_FNN_Q;
+    return 0;
+}
+
+static int as_fnn_q81(void **state)
+{
+    (void)state;
+    algo = IT2_ALGO_FNN_Q81;
+    return 0;
+}
 
 static void init(uint32_t seed)
 {
     struct it2_rng rng;
     it2_rng_seed(&rng, seed);
-    fnn_init(&net, &rng);
+    assert_int_equal(fnn_init(&net, algo, &rng), IT2_OK);
 }
 
 static void randomise(struct it2_rng *rng)
 {
     for (size_t i = 0; i < IT2_N_IN; i++) {
-        for (size_t j = 0; j < FNN_SETS; j++) {
+        for (size_t j = 0; j < net.sets; j++) {
             net.p.sets[i][j].c += it2_rng_range(rng, -0.05f, 0.05f);
             net.p.sets[i][j].sigma = it2_rng_range(rng, 0.08f, 0.3f);
         }
     }
     for (size_t k = 0; k < IT2_N_OUT; k++)
-        for (size_t r = 0; r < FNN_RULES; r++)
+        for (size_t r = 0; r < net.rules; r++)
             net.p.w[k][r] = it2_rng_range(rng, -1.0f, 1.0f);
 }
 
@@ -56,14 +75,14 @@ static void pack(unsigned k, const struct fnn_grad *g)
 {
     size_t n = 0;
     for (size_t i = 0; i < IT2_N_IN; i++) {
-        for (size_t j = 0; j < FNN_SETS; j++) {
+        for (size_t j = 0; j < net.sets; j++) {
             gtheta[n] = g->sets[i][j].c;
             theta[n++] = net.p.sets[i][j].c;
             gtheta[n] = g->sets[i][j].sigma;
             theta[n++] = net.p.sets[i][j].sigma;
         }
     }
-    for (size_t r = 0; r < FNN_RULES; r++) {
+    for (size_t r = 0; r < net.rules; r++) {
         gtheta[n] = g->w[r];
         theta[n++] = net.p.w[k][r];
     }
@@ -71,7 +90,7 @@ static void pack(unsigned k, const struct fnn_grad *g)
 
 static struct net_fd_fuzzy ctx_at(const float x[IT2_N_IN])
 {
-    struct net_fd_fuzzy c = {FNN_SETS, DIAGONAL, {0}};
+    struct net_fd_fuzzy c = {net.sets, DIAGONAL, {0}};
     for (size_t i = 0; i < IT2_N_IN; i++)
         c.x[i] = x[i];
     return c;
@@ -97,7 +116,7 @@ static void test_init_sets_follow_the_spec(void **state)
     init(1u);
     for (size_t i = 0; i < IT2_N_IN; i++) {
         int goal = i == IT2_N_IN - 1;
-        for (unsigned j = 0; j < FNN_SETS; j++) {
+        for (unsigned j = 0; j < net.sets; j++) {
             const struct fnn_set *s = &net.p.sets[i][j];
 #if FNN_SETS == 3
             /* the midpoints of the IT2 expertise sets' centres */
@@ -119,13 +138,83 @@ static void test_init_sets_follow_the_spec(void **state)
 #endif
 }
 
+/* FNN-Q81 is the IT2FNN made type-1: each of its initial sets is the
+ * IT2FNN's initial set of the same input and index with the uncertain
+ * centre [m1, m2] replaced by its midpoint, the same sigma. */
+static void test_q81_sets_are_the_it2fnn_sets_with_a_crisp_centre(void **state)
+{
+    static struct it2fnn it2;
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 1u);
+    it2fnn_init(&it2, &rng);
+    init(1u);
+    assert_int_equal(net.sets, IT2_SETS);
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = 0; j < IT2_SETS; j++) {
+            const struct it2_set *e = &it2.p.sets[i][j];
+            const struct fnn_set *s = &net.p.sets[i][j];
+            assert_true(fabsf(s->c - 0.5f * (e->m1 + e->m2)) <= 1e-6f);
+            assert_true(s->sigma == e->sigma);
+        }
+    }
+}
+
+static void test_q81_has_the_it2fnn_rule_count(void **state)
+{
+    init(1u);
+    assert_int_equal(net.rules, FNN_Q81_RULES);
+#if FNN_RULE_BASE == IT2_RULE_BASE
+    assert_int_equal(net.rules, IT2_RULES);
+#endif
+#if IT2_SETS == 3 && FNN_RULE_BASE == IT2_RULES_GRID
+    assert_int_equal(net.rules, 81);
+#endif
+}
+
+/* FNN-Q81 lives in FNN-Q's storage: what it does not use starts at 0 and
+ * stays 0 through learning, so its blob holds nothing of another run. */
+static void test_q81_leaves_the_storage_it_does_not_use_at_zero(void **state)
+{
+    struct it2_rng rng;
+    float x[IT2_N_IN], e;
+    it2_rng_seed(&rng, 16u);
+    init(16u);
+    for (int t = 0; t < 20; t++) {
+        random_x(&rng, x);
+        (void)fnn_update(&net, x, (unsigned)t % IT2_N_OUT, 1.0f, &e);
+    }
+    for (size_t i = 0; i < IT2_N_IN; i++) {
+        for (size_t j = net.sets; j < FNN_SETS; j++) {
+            assert_true(net.p.sets[i][j].c == 0.0f && net.p.sets[i][j].sigma == 0.0f);
+        }
+    }
+    for (size_t k = 0; k < IT2_N_OUT; k++) {
+        for (size_t r = net.rules; r < FNN_RULES; r++) {
+            assert_true(net.p.w[k][r] == 0.0f);
+        }
+    }
+    assert_true(net.p.w[0][0] != 0.0f); /* and what it uses did learn */
+}
+
+static void test_init_of_another_algorithm_is_invalid_and_changes_nothing(void **state)
+{
+    static struct fnn before;
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 17u);
+    init(17u);
+    before = net;
+    assert_int_equal(fnn_init(&net, IT2_ALGO_BP_Q, &rng), IT2_E_INVAL);
+    assert_int_equal(fnn_init(&net, IT2_ALGO_IT2FNN_Q, &rng), IT2_E_INVAL);
+    assert_memory_equal(&before, &net, sizeof net);
+}
+
 static void test_init_weights_are_uniform_within_a_hundredth(void **state)
 {
     double sum = 0.0;
     float lo = 1.0f, hi = -1.0f;
     init(2u);
     for (size_t k = 0; k < IT2_N_OUT; k++) {
-        for (size_t r = 0; r < FNN_RULES; r++) {
+        for (size_t r = 0; r < net.rules; r++) {
             float w = net.p.w[k][r];
             assert_true(w >= -0.01f && w <= 0.01f);
             lo = fminf(lo, w);
@@ -135,7 +224,7 @@ static void test_init_weights_are_uniform_within_a_hundredth(void **state)
     }
     /* n draws spread over the range (each end within 10/n of it: missed
      * with probability e^-5) and centre on 0 (5 sd of the mean). */
-    const double n = IT2_N_OUT * FNN_RULES;
+    const double n = (double)(IT2_N_OUT * net.rules);
     assert_true(lo < -0.01 * (1.0 - 10.0 / n) && hi > 0.01 * (1.0 - 10.0 / n));
     assert_true(fabs(sum / n) < 5 * 0.01 / sqrt(3.0 * n));
     assert_true(net.rates.w == 0.5f && net.rates.centre == 0.2f);
@@ -163,11 +252,11 @@ static void test_firing_is_the_product_of_the_rule_sets(void **state)
     init(3u);
     random_x(&rng, x);
     assert_int_equal(fnn_fire(&net, x), IT2_OK);
-    for (size_t r = 0; r < FNN_RULES; r++) {
+    for (size_t r = 0; r < net.rules; r++) {
         double f = 1.0;
         for (size_t i = 0; i < IT2_N_IN; i++) {
             const struct fnn_set *s =
-                &net.p.sets[i][net_fd_rule_set(r, FNN_SETS, DIAGONAL, i)];
+                &net.p.sets[i][net_fd_rule_set(r, net.sets, DIAGONAL, i)];
             float g = it2_gauss(s->c, s->sigma, x[i]);
             f *= g < FNN_GRADE_MIN ? 0.0f : g;
         }
@@ -225,9 +314,9 @@ static double term_scale(size_t n, const float x[IT2_N_IN], unsigned k)
 {
     if (n >= N_SET_PARAMS)
         return 1.0;
-    const struct fnn_set *s = &net.p.sets[n / 2 / FNN_SETS][n / 2 % FNN_SETS];
-    double dx = fabs(x[n / 2 / FNN_SETS] - s->c), sg = s->sigma, w = 0.0;
-    for (size_t r = 0; r < FNN_RULES; r++)
+    const struct fnn_set *s = &net.p.sets[n / 2 / net.sets][n / 2 % net.sets];
+    double dx = fabs(x[n / 2 / net.sets] - s->c), sg = s->sigma, w = 0.0;
+    for (size_t r = 0; r < net.rules; r++)
         w = fmax(w, fabs(net.p.w[k][r]));
     return w * (n % 2 ? dx * dx / (sg * sg * sg) : dx / (sg * sg));
 }
@@ -241,7 +330,7 @@ static int check_gradient(unsigned k, const float x[IT2_N_IN])
 
     assert_int_equal(fnn_gradient(&net, x, k, &q, &grad), IT2_OK);
     assert_true(q == q_of(x, k));
-    for (size_t r = 0; r < FNN_RULES; r++)
+    for (size_t r = 0; r < net.rules; r++)
         fire = fmaxf(fire, net.fire[r]);
     if (fire < FIRE_MIN)
         return 0;
@@ -301,10 +390,10 @@ static void rates_for_half_step(const float x[IT2_N_IN], unsigned a)
     double gw = 0.0, gc = 0.0, gs = 0.0;
     float q;
     assert_int_equal(fnn_gradient(&net, x, a, &q, &grad), IT2_OK);
-    for (size_t r = 0; r < FNN_RULES; r++)
+    for (size_t r = 0; r < net.rules; r++)
         gw += (double)grad.w[r] * grad.w[r];
     for (size_t i = 0; i < IT2_N_IN; i++) {
-        for (size_t j = 0; j < FNN_SETS; j++) {
+        for (size_t j = 0; j < net.sets; j++) {
             gc += (double)grad.sets[i][j].c * grad.sets[i][j].c;
             gs += (double)grad.sets[i][j].sigma * grad.sets[i][j].sigma;
         }
@@ -348,13 +437,13 @@ static void test_update_step_is_eta_times_error_times_gradient(void **state)
     assert_int_equal(fnn_gradient(&net, x, 1, &q, &grad), IT2_OK);
     assert_int_equal(fnn_update(&net, x, 1, q + 0.1f, &e), IT2_OK);
     for (unsigned k = 0; k < IT2_N_OUT; k++) {
-        for (size_t r = 0; r < FNN_RULES; r++) {
+        for (size_t r = 0; r < net.rules; r++) {
             float want = k == 1 ? old.w[k][r] + net.rates.w * e * grad.w[r] : old.w[k][r];
             assert_true(fabsf(net.p.w[k][r] - want) <= 1e-7f);
         }
     }
     for (size_t i = 0; i < IT2_N_IN; i++) {
-        for (size_t j = 0; j < FNN_SETS; j++) {
+        for (size_t j = 0; j < net.sets; j++) {
             float ec = net.rates.centre * e, es = net.rates.sigma * e;
             assert_true(fabsf(net.p.sets[i][j].c - (old.sets[i][j].c + ec * grad.sets[i][j].c)) <= 1e-7f);
             assert_true(fabsf(net.p.sets[i][j].sigma - (old.sets[i][j].sigma + es * grad.sets[i][j].sigma)) <= 1e-7f);
@@ -369,7 +458,7 @@ static void test_update_raises_sigma_to_the_floor(void **state)
     init(9u);
     assert_int_equal(fnn_gradient(&net, x, 0, &q, &grad), IT2_OK);
     for (size_t i = 0; i < IT2_N_IN; i++)
-        for (size_t j = 0; j < FNN_SETS; j++)
+        for (size_t j = 0; j < net.sets; j++)
             if (fabsf(grad.sets[i][j].sigma) > fabsf(grad.sets[bi][bj].sigma)) {
                 bi = i;
                 bj = j;
@@ -431,29 +520,38 @@ static void test_model_binding_calls_the_network(void **state)
 {
     init(15u);
     struct it2_model m = model_of_net();
-    check_binding(&m, IT2_ALGO_FNN_Q, &net, &net.p, sizeof net.p, 4u, -0.5f);
+    check_binding(&m, algo, &net, &net.p, sizeof net.p, 4u, -0.5f);
 }
+
+/* A test of one size, or of each; the FNN-Q81 run is named apart. */
+#define FNN_Q(f) cmocka_unit_test_setup(f, as_fnn_q)
+#define FNN_Q81(f) { #f " (fnn-q81)", f, as_fnn_q81, NULL, NULL }
+#define BOTH(f) FNN_Q(f), FNN_Q81(f)
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_init_sets_follow_the_spec),
-        cmocka_unit_test(test_init_weights_are_uniform_within_a_hundredth),
-        cmocka_unit_test(test_same_seed_gives_identical_parameters),
-        cmocka_unit_test(test_firing_is_the_product_of_the_rule_sets),
-        cmocka_unit_test(test_grades_below_the_cut_count_as_zero),
-        cmocka_unit_test(test_q_is_the_firing_weighted_average_of_the_weights),
-        cmocka_unit_test(test_gradient_matches_central_differences_in_double),
-        cmocka_unit_test(test_update_reduces_the_squared_error_at_that_input),
-        cmocka_unit_test(test_update_in_the_linear_regime_reduces_the_error_anywhere),
-        cmocka_unit_test(test_update_step_is_eta_times_error_times_gradient),
-        cmocka_unit_test(test_update_raises_sigma_to_the_floor),
-        cmocka_unit_test(test_non_finite_target_is_refused_and_counted),
-        cmocka_unit_test(test_step_too_large_is_refused_with_old_parameters),
-        cmocka_unit_test(test_non_finite_input_is_refused_and_counted),
-        cmocka_unit_test(test_input_outside_every_set_reports_no_firing),
-        cmocka_unit_test(test_output_index_out_of_range_is_invalid),
-        cmocka_unit_test(test_model_binding_calls_the_network),
+        FNN_Q(test_init_sets_follow_the_spec),
+        FNN_Q81(test_q81_sets_are_the_it2fnn_sets_with_a_crisp_centre),
+        FNN_Q81(test_q81_has_the_it2fnn_rule_count),
+        FNN_Q81(test_q81_leaves_the_storage_it_does_not_use_at_zero),
+        FNN_Q(test_init_of_another_algorithm_is_invalid_and_changes_nothing),
+        BOTH(test_init_weights_are_uniform_within_a_hundredth),
+        BOTH(test_same_seed_gives_identical_parameters),
+        BOTH(test_firing_is_the_product_of_the_rule_sets),
+        BOTH(test_grades_below_the_cut_count_as_zero),
+        BOTH(test_q_is_the_firing_weighted_average_of_the_weights),
+        BOTH(test_gradient_matches_central_differences_in_double),
+        BOTH(test_update_reduces_the_squared_error_at_that_input),
+        BOTH(test_update_in_the_linear_regime_reduces_the_error_anywhere),
+        BOTH(test_update_step_is_eta_times_error_times_gradient),
+        BOTH(test_update_raises_sigma_to_the_floor),
+        BOTH(test_non_finite_target_is_refused_and_counted),
+        BOTH(test_step_too_large_is_refused_with_old_parameters),
+        BOTH(test_non_finite_input_is_refused_and_counted),
+        BOTH(test_input_outside_every_set_reports_no_firing),
+        BOTH(test_output_index_out_of_range_is_invalid),
+        BOTH(test_model_binding_calls_the_network),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -96,7 +96,7 @@ void run_opts_list(FILE *to)
 static int option_error(const char *command, const struct it2_option *opt, const char *value)
 {
     if (opt->type == IT2_OPT_ALGO) {
-        fprintf(stderr, "error: it2nav %s: --%s: unknown algorithm '%s' (it2fnn-q, fnn-q, bp-q)\n",
+        fprintf(stderr, "error: it2nav %s: --%s: unknown algorithm '%s' (it2fnn-q, fnn-q, fnn-q81, bp-q)\n",
                 command, opt->name, value);
     } else if (opt->type == IT2_OPT_U32 || opt->type == IT2_OPT_U16) {
         fprintf(stderr, "error: it2nav %s: --%s: '%s' is not an integer in [%.0f, %.0f]\n",
@@ -244,9 +244,12 @@ static void put_sets(FILE *to, const float sets[IT2_SETS][3])
     fputc(']', to);
 }
 
-/* What the build fixed: the same for every run of this binary. */
-static void put_constants(FILE *to)
+/* What the build fixed. The type-1 FNN's sizes are those algo runs
+ * (FNN-Q81's for fnn-q81, else FNN-Q's), so the constants of a run say
+ * which network it had. */
+static void put_constants(FILE *to, enum it2_algo algo)
 {
+    const int q81 = algo == IT2_ALGO_FNN_Q81;
     static const float actions[IT2_N_OUT] = IT2_ACTION_DEG;
     static const float sets_d[IT2_SETS][3] = IT2_SETS_DISTANCE;
     static const float sets_g[IT2_SETS][3] = IT2_SETS_GOAL;
@@ -269,9 +272,9 @@ static void put_constants(FILE *to)
     put_key(to, &first, "fuzzy.rate_centre"), put_f32(to, rates.centre);
     put_key(to, &first, "fuzzy.rate_sigma"), put_f32(to, rates.sigma);
     put_key(to, &first, "fuzzy.sigma_min"), put_f32(to, rates.sigma_min);
-    put_key(to, &first, "fnn.sets_per_input"), fprintf(to, "%d", FNN_SETS);
+    put_key(to, &first, "fnn.sets_per_input"), fprintf(to, "%d", q81 ? FNN_Q81_SETS : FNN_SETS);
     put_key(to, &first, "fnn.rule_base"), fprintf(to, "\"%s\"", rule_base_name(FNN_RULE_BASE));
-    put_key(to, &first, "fnn.rules"), fprintf(to, "%d", FNN_RULES);
+    put_key(to, &first, "fnn.rules"), fprintf(to, "%d", q81 ? FNN_Q81_RULES : FNN_RULES);
     put_key(to, &first, "mlp.hidden"), fprintf(to, "%d", MLP_HIDDEN);
     put_key(to, &first, "mlp.rate"), put_f32(to, MLP_ETA);
     put_key(to, &first, "km.max_iter"), fprintf(to, "%d", KM_MAX_ITER);
@@ -298,6 +301,6 @@ void run_cfg_print_json(FILE *to, const struct it2_run_cfg *cfg)
         }
     }
     put_key(to, &first, "constants");
-    put_constants(to);
+    put_constants(to, (enum it2_algo)cfg->algo);
     fputs("}\n", to);
 }

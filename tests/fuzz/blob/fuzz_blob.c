@@ -231,7 +231,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     }
     it2_rng_seed(&rng, 1);
     it2fnn_init(&net, &rng);
-    fnn_init(&fnet, &rng);
+    fnn_init(&fnet, IT2_ALGO_FNN_Q, &rng);
     mlp_init(&mnet, &rng);
     w = seed(out, 1u | (0u << 2), 240, IT2_ALGO_IT2FNN_Q, &net.p, sizeof net.p);
     fuzz_write_seed(dir, "it2fnn-q", out, w);
