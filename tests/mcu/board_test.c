@@ -7,6 +7,7 @@
 
 #include "app/it2_app.h"
 #include "app/it2_models.h"
+#include "app/it2_setup.h"
 #include "board.h"
 #include "hal.h"
 #include "it2_err.h"
@@ -235,6 +236,23 @@ static void test_ethernet_packets_come_out_as_uart_bytes_in_order(void)
     eth_mac_write(ETH_MAC_MII_ACC, (1u << 11) | (0u << 6) | 2u | 1u);
 }
 
+/* The image carries IT2FNN-Q alone: the setup of a run of any baseline
+ * (the CONFIG mcu_app refuses, to wait for another) fails as for a network
+ * this build lacks, each with the same error. */
+static void test_a_run_of_a_baseline_is_refused_as_not_carried(void)
+{
+    static const enum it2_algo lacked[] = { IT2_ALGO_FNN_Q, IT2_ALGO_BP_Q, IT2_ALGO_FNN_Q81 };
+    struct it2_run_cfg cfg;
+    for (size_t i = 0; i < sizeof lacked / sizeof lacked[0]; i++) {
+        it2_run_cfg_default(&cfg);
+        cfg.algo = (uint8_t)lacked[i];
+        int err = it2_app_setup(&app, &cfg);
+        HARNESS_CHECK(err == IT2_E_INVAL, lacked[i], err);
+    }
+    it2_run_cfg_default(&cfg);
+    HARNESS_CHECK(it2_app_setup(&app, &cfg) == IT2_OK, 0, 0);
+}
+
 static const struct board_case cases[] = {
     { "startup_copies_data_zeroes_bss_and_enables_the_fpu",
       test_startup_copies_data_zeroes_bss_and_enables_the_fpu },
@@ -251,6 +269,8 @@ static const struct board_case cases[] = {
     { "stack_painting_sees_a_deep_frame", test_stack_painting_sees_a_deep_frame },
     { "ethernet_packets_come_out_as_uart_bytes_in_order",
       test_ethernet_packets_come_out_as_uart_bytes_in_order },
+    { "a_run_of_a_baseline_is_refused_as_not_carried",
+      test_a_run_of_a_baseline_is_refused_as_not_carried },
 };
 
 int main(void)

@@ -10,6 +10,7 @@
 #include "common/it2_crc32.h"
 #include "hal_fake.h"
 #include "it2_err.h"
+#include "app/it2_models.h"
 #include "params/it2_blob.h"
 
 struct payload { float a[37]; };
@@ -84,6 +85,32 @@ static void test_blob_of_another_payload_size_is_refused(void **state)
     struct payload p, q;
     write_sample(&p);
     assert_int_equal(it2_blob_read(IT2_ALGO_IT2FNN_Q, buf, sizeof buf, &q, sizeof q - 4),
+                     IT2_E_VERSION);
+}
+
+/* A network's own parameters through a blob of its kind: FNN-Q81's come
+ * back whole, and neither it nor FNN-Q (same storage, same payload size)
+ * takes the other's. */
+static void test_fnn_q81_parameters_round_trip_and_fnn_q_refuses_them(void **state)
+{
+    static uint8_t blob[IT2_BLOB_SIZE(IT2_MODELS_MAX_BLOB)];
+    static uint8_t saved[IT2_MODELS_MAX_BLOB];
+    struct it2_model m;
+    assert_int_equal(it2_models_create(IT2_ALGO_FNN_Q81, 5u, &m), IT2_OK);
+    assert_int_equal(m.algo, IT2_ALGO_FNN_Q81);
+    memcpy(saved, m.params, m.params_size);
+    int n = it2_blob_write(m.algo, m.params, m.params_size, blob, sizeof blob);
+    assert_true(n > 0);
+    memset(m.params, 0, m.params_size);
+    assert_int_equal(it2_blob_read(IT2_ALGO_FNN_Q81, blob, (size_t)n, m.params, m.params_size),
+                     IT2_OK);
+    assert_memory_equal(saved, m.params, m.params_size);
+    assert_int_equal(it2_blob_read(IT2_ALGO_FNN_Q, blob, (size_t)n, m.params, m.params_size),
+                     IT2_E_VERSION);
+    assert_int_equal(it2_models_create(IT2_ALGO_FNN_Q, 5u, &m), IT2_OK);
+    n = it2_blob_write(m.algo, m.params, m.params_size, blob, sizeof blob);
+    assert_true(n > 0);
+    assert_int_equal(it2_blob_read(IT2_ALGO_FNN_Q81, blob, (size_t)n, m.params, m.params_size),
                      IT2_E_VERSION);
 }
 
@@ -213,6 +240,7 @@ int main(void)
         cmocka_unit_test(test_truncated_blob_is_corrupt),
         cmocka_unit_test(test_blob_of_another_model_kind_is_refused),
         cmocka_unit_test(test_blob_of_another_payload_size_is_refused),
+        cmocka_unit_test(test_fnn_q81_parameters_round_trip_and_fnn_q_refuses_them),
         cmocka_unit_test_setup(test_streamed_save_stores_the_bytes_of_the_whole_blob_writer, reset_fake),
         cmocka_unit_test_setup(test_streamed_save_refuses_scratch_smaller_than_a_header, reset_fake),
         cmocka_unit_test_setup(test_streamed_load_round_trips_through_any_scratch_size, reset_fake),

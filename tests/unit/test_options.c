@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "app/it2_app.h"
+#include "app/it2_models.h"
 #include "app/it2_options.h"
 #include "app/it2_setup.h"
 #include "it2_err.h"
@@ -138,6 +139,29 @@ static void test_the_seed_decides_the_weights_and_exploration(void **state)
     assert_memory_not_equal(&a.agent.rng, &b.agent.rng, sizeof a.agent.rng);
 }
 
+/* --algo NAME selects the network of that name, whose parameters are a
+ * blob of that kind; the names and numbers are one table. */
+static void test_each_algorithm_name_runs_its_network(void **state)
+{
+    (void)state;
+    static struct it2_app app;
+    static const struct { const char *name; enum it2_algo algo; } algos[] = {
+        { "it2fnn-q", IT2_ALGO_IT2FNN_Q }, { "fnn-q", IT2_ALGO_FNN_Q },
+        { "bp-q", IT2_ALGO_BP_Q }, { "fnn-q81", IT2_ALGO_FNN_Q81 },
+    };
+    assert_int_equal(sizeof algos / sizeof algos[0], IT2_ALGO_COUNT);
+    for (size_t i = 0; i < IT2_ALGO_COUNT; i++) {
+        struct it2_run_cfg cfg;
+        it2_run_cfg_default(&cfg);
+        assert_int_equal(it2_option_parse(it2_option_find("algo"), algos[i].name, &cfg), IT2_OK);
+        assert_int_equal(cfg.algo, algos[i].algo);
+        assert_string_equal(it2_algo_name(algos[i].algo), algos[i].name);
+        assert_int_equal(it2_app_setup(&app, &cfg), IT2_OK);
+        assert_int_equal(app.agent.model.algo, algos[i].algo);
+    }
+    assert_null(it2_algo_name((enum it2_algo)(IT2_ALGO_COUNT + 1)));
+}
+
 static void test_the_defaults_pass_the_range_checks(void **state)
 {
     (void)state;
@@ -258,6 +282,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_option_reaches_the_running_app),
         cmocka_unit_test(test_the_seed_decides_the_weights_and_exploration),
+        cmocka_unit_test(test_each_algorithm_name_runs_its_network),
         cmocka_unit_test(test_the_defaults_pass_the_range_checks),
         cmocka_unit_test(test_a_value_outside_its_range_is_refused_and_changes_nothing),
         cmocka_unit_test(test_the_bounds_themselves_are_accepted),
