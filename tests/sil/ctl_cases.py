@@ -337,8 +337,27 @@ def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
 
 
 @case
+def test_fnn_q81_trains_and_records_its_81_rules_and_blob_kind():
+    with tempfile.TemporaryDirectory() as tmp:
+        p = experiment(tmp, algo="fnn-q81")
+        assert p.returncode == 0, p.stderr
+        r = json.load(open(os.path.join(tmp, "result.json")))
+        assert r["algo"] == "fnn-q81" and r["complete"] is True
+        assert [e["index"] for e in r["episodes"]] == [0, 1, 2]
+        assert r["eval"]["outcome"] in ("goal", "collision", "timeout")
+        ctl = r["config"]["controller"]
+        assert ctl["algo"] == "fnn-q81"
+        assert ctl["constants"]["fnn.sets_per_input"] == 3, ctl["constants"]
+        assert ctl["constants"]["fnn.rules"] == 81, ctl["constants"]
+        with open(os.path.join(tmp, "params.bin"), "rb") as f:
+            blob = f.read()
+        # the blob's kind (uint16 at offset 6) is fnn-q81's algo id, 4
+        assert blob[:4] == b"IT2P" and int.from_bytes(blob[6:8], "little") == 4
+
+
+@case
 def test_same_seed_same_result_bytes_for_every_algorithm():
-    for algo in ("it2fnn-q", "fnn-q", "bp-q"):
+    for algo in ("it2fnn-q", "fnn-q", "fnn-q81", "bp-q"):
         with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
             assert experiment(a, 7, algo).returncode == 0
             assert experiment(b, 7, algo).returncode == 0

@@ -29,8 +29,9 @@ from matplotlib.patches import Polygon as PolygonPatch  # noqa: E402
 
 from . import geometry, stats, sweep  # noqa: E402
 
-LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q": "FNN-Q", "bp-q": "BP-Q"}
-COLOR = {"it2fnn-q": "tab:blue", "fnn-q": "tab:orange", "bp-q": "tab:green"}
+LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q": "FNN-Q", "fnn-q81": "FNN-Q81", "bp-q": "BP-Q"}
+COLOR = {"it2fnn-q": "tab:blue", "fnn-q": "tab:orange", "fnn-q81": "tab:purple",
+         "bp-q": "tab:green"}
 OUTCOME_COLOR = {"goal": "tab:blue", "collision": "tab:red", "timeout": "0.55"}
 PNG_META = {"Software": None}   # no version string: same data, same bytes
 
