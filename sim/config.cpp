@@ -16,6 +16,8 @@ std::string config_json(const Options& opt)
     c["episodes"] = opt.episodes;
     c["seed"] = opt.seed;
     c["noise"] = opt.noise;
+    c["actuator_noise"] = opt.actuator_noise;
+    c["dropout"] = opt.dropout;
     c["range_origin"] = opt.range_from_centre ? "centre" : "surface";
     c["max_steps"] = opt.max_steps;
     c["peer_timeout_s"] = opt.peer_timeout_s;

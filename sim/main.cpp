@@ -4,6 +4,7 @@
 #include <cstring>
 #include <memory>
 
+#include "actuators.hpp"
 #include "config.hpp"
 #include "link.hpp"
 #include "map.hpp"
@@ -59,19 +60,22 @@ int run_main(int argc, char** argv)
     }
 
     Robot robot(*world, map.start);
-    RangeSensor sensor(*world, opt.noise, opt.seed, opt.range_from_centre);
+    RangeSensor sensor(*world, SensorErrors{opt.noise, opt.dropout}, opt.seed,
+                       opt.range_from_centre);
+    Actuators actuators(opt.actuator_noise, opt.seed);
     Link link(opt.lcm_url);
     if (!link.good()) {
         std::fprintf(stderr, "error: it2sim: cannot open LCM provider '%s' (try tools/lcm-net)\n",
                      opt.lcm_url.c_str());
         return 1;
     }
-    Simulation sim(opt, map, robot, sensor, link);
+    Simulation sim(opt, map, robot, sensor, actuators, link);
     int status = sim.run();
     report_refusals(link);
 
     if (!opt.out_path.empty()) {
-        const RunInfo info{opt.map_path, opt.seed, opt.noise, opt.max_steps};
+        const RunInfo info{opt.map_path, opt.seed, opt.noise, opt.actuator_noise, opt.dropout,
+                           opt.max_steps};
         if (!write_report(opt.out_path, info, sim.record())) {
             std::fprintf(stderr, "error: it2sim: cannot write %s: %s\n", opt.out_path.c_str(),
                          std::strerror(errno));

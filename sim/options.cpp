@@ -14,7 +14,7 @@ namespace {
 
 const char kUsage[] =
     "usage: it2sim --map FILE [--lcm URL] [--episodes N] [--seed S] [--noise F]\n"
-    "              [--max-steps N] [--realtime] [--peer-timeout S] [--out FILE] [--quiet]\n"
+    "              [--actuator-noise F] [--dropout P] [--max-steps N] [--realtime] [--peer-timeout S] [--out FILE] [--quiet]\n"
     "              [--range-origin surface|centre]\n"
     "       it2sim --map FILE --check\n"
     "       it2sim --map FILE --print-config [options]\n"
@@ -25,8 +25,12 @@ const char kUsage[] =
     "  --map FILE        map (JSON)\n"
     "  --lcm URL         LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)\n"
     "  --episodes N      training episodes, >= 0 (default 100)\n"
-    "  --seed S          seed of the sensor noise (default 1)\n"
+    "  --seed S          seed of the noise, dropout and actuator streams (default 1)\n"
     "  --noise F         multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)\n"
+    "  --actuator-noise F  each wheel's speed times its own factor uniform in 1+-F,\n"
+    "                    0 <= F < 1 (default 0)\n"
+    "  --dropout P       each beam reads D (nothing seen) with probability P, 0 <= P <= 1\n"
+    "                    (default 0)\n"
     "  --range-origin O  ranges measured from the robot's centre (default) or its surface\n"
     "  --max-steps N     steps per episode before a timeout (default 2000)\n"
     "  --realtime        pace one step per 0.1 s of wall time\n"
@@ -49,6 +53,9 @@ struct RunOption {
 
 const RunOption kRunOptions[] = {
     {"noise", "F", "multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)"},
+    {"actuator-noise", "F",
+     "each wheel's speed times its own factor uniform in 1+-F, 0 <= F < 1 (default 0)"},
+    {"dropout", "P", "each beam reads D (nothing seen) with probability P, 0 <= P <= 1 (default 0)"},
     {"range-origin", "O", "ranges measured from the robot's centre (default) or its surface"},
     {"max-steps", "N", "steps per episode before a timeout (default 2000)"},
     {"peer-timeout", "S", "give up after S s without a motor command (default 5)"},
@@ -162,6 +169,20 @@ int parse_options(int argc, char** argv, Options* opt)
                 return usage_error("--noise needs a fraction 0 <= F < 1, got", v ? v : "nothing");
             }
             opt->noise = d;
+        } else if (std::strcmp(a, "--actuator-noise") == 0) {
+            const char* v = value();
+            if (!v || !parse_double(v, 0.0, 0.999, &d)) {
+                return usage_error("--actuator-noise needs a fraction 0 <= F < 1, got",
+                                   v ? v : "nothing");
+            }
+            opt->actuator_noise = d;
+        } else if (std::strcmp(a, "--dropout") == 0) {
+            const char* v = value();
+            if (!v || !parse_double(v, 0.0, 1.0, &d)) {
+                return usage_error("--dropout needs a probability 0 <= P <= 1, got",
+                                   v ? v : "nothing");
+            }
+            opt->dropout = d;
         } else if (std::strcmp(a, "--range-origin") == 0) {
             std::string o;
             if (!take_string(&o) || (o != "surface" && o != "centre")) {

@@ -12,6 +12,8 @@ struct Options {
     int episodes = 100;         // training episodes before the greedy one
     uint64_t seed = 1;
     double noise = 0.0;         // fraction, [0, 1)
+    double actuator_noise = 0.0;  // fraction, [0, 1)
+    double dropout = 0.0;       // probability, [0, 1]
     bool range_from_centre = true;   // ranges from the centre (default), or the surface
     int max_steps = 2000;       // per episode, then a timeout
     bool realtime = false;      // one step per dt of wall time

@@ -54,6 +54,8 @@ struct RunInfo {
     std::string map_path;  // as given
     uint64_t seed = 0;
     double noise = 0.0;
+    double actuator_noise = 0.0;
+    double dropout = 0.0;
     int max_steps = 0;
 };
 

@@ -47,6 +47,8 @@ std::string render(const RunInfo& info, const RunRecord& run)
     s += "  \"map\": " + nlohmann::json(info.map_path).dump() + ",\n";
     s += "  \"seed\": " + std::to_string(info.seed) + ",\n";
     s += "  \"noise\": " + num(info.noise) + ",\n";
+    s += "  \"actuator_noise\": " + num(info.actuator_noise) + ",\n";
+    s += "  \"dropout\": " + num(info.dropout) + ",\n";
     s += "  \"max_steps\": " + std::to_string(info.max_steps) + ",\n";
     s += "  \"complete\": " + std::string(run.complete ? "true" : "false") + ",\n";
     s += "  \"episodes\": [";

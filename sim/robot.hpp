@@ -14,8 +14,8 @@ namespace it2sim {
 struct Move {
     bool collision = false;     // the disc overlapped an obstacle or wall; stopped there
     bool goal_reached = false;  // the centre came within the goal radius; stopped there
-    double v_mps = 0.0;         // commanded forward speed
-    double omega_radps = 0.0;   // commanded turn rate, CCW positive
+    double v_mps = 0.0;         // forward speed, from the wheel speeds driven
+    double omega_radps = 0.0;   // turn rate, CCW positive, from the wheel speeds driven
     double length_m = 0.0;      // path length of the centre over the step
     double min_clearance_m = 0.0;  // smallest surface-to-obstacle distance over the step
 };

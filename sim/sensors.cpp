@@ -6,12 +6,14 @@
 namespace it2sim {
 
 namespace {
-constexpr uint64_t kNoiseStream = 0x6e6f697365ULL;  // "noise"
-}
+constexpr uint64_t kNoiseStream = 0x6e6f697365ULL;        // "noise"
+constexpr uint64_t kDropoutStream = 0x64726f706f7574ULL;  // "dropout"
+}  // namespace
 
-RangeSensor::RangeSensor(const World& world, double noise, uint64_t seed, bool from_centre)
-    : world_(world), noise_(noise), origin_(from_centre ? 0.0 : Robot::kRadius),
-      rng_(seed, kNoiseStream)
+RangeSensor::RangeSensor(const World& world, const SensorErrors& errors, uint64_t seed,
+                         bool from_centre)
+    : world_(world), errors_(errors), origin_(from_centre ? 0.0 : Robot::kRadius),
+      noise_rng_(seed, kNoiseStream), dropout_rng_(seed, kDropoutStream)
 {
 }
 
@@ -30,8 +32,13 @@ std::array<float, RangeSensor::kBeams> RangeSensor::read(const Robot& robot)
         const Point to{p.x + reach * std::cos(a), p.y + reach * std::sin(a)};
         const double f = world_.ray_fraction({p.x, p.y}, to);
         double r = std::clamp(f * reach - origin_, 0.0, kRange);
-        if (noise_ > 0.0) {
-            r = std::max(0.0, r * (1.0 + rng_.uniform(-noise_, noise_)));
+        // Both draws are made whatever the other does, so each stream's
+        // sequence depends on its own option only.
+        if (errors_.noise > 0.0) {
+            r = std::max(0.0, r * (1.0 + noise_rng_.uniform(-errors_.noise, errors_.noise)));
+        }
+        if (errors_.dropout > 0.0 && dropout_rng_.uniform(0.0, 1.0) < errors_.dropout) {
+            r = kRange;
         }
         out[static_cast<size_t>(i)] = static_cast<float>(r);
     }

@@ -12,14 +12,22 @@
 
 namespace it2sim {
 
+// What the sensor gets wrong, by choice (--noise, --dropout).
+struct SensorErrors {
+    double noise = 0.0;    // fraction F in [0, 1)
+    double dropout = 0.0;  // probability P in [0, 1]
+};
+
 class RangeSensor {
 public:
     static constexpr int kBeams = HAL_BEAMS;
     static constexpr double kRange = HAL_RANGE_MAX_M;  // D, metres
 
-    // noise: fraction F in [0, 1); each range is multiplied by 1 + u with u
-    // uniform in [-F, F) from a stream of its own, derived from seed.
-    RangeSensor(const World& world, double noise, uint64_t seed, bool from_centre = false);
+    // Noise: each range is multiplied by 1 + u with u uniform in [-F, F).
+    // Dropout: then, with probability P, the beam reads exactly kRange.
+    // Each from a stream of its own, derived from seed.
+    RangeSensor(const World& world, const SensorErrors& errors, uint64_t seed,
+                bool from_centre = false);
 
     // Beam i at -90 + i * 180 / (kBeams - 1) deg from the heading (0 =
     // rightmost), in radians.
@@ -27,14 +35,15 @@ public:
 
     // Distance along each beam: hit distance from the centre, minus
     // Robot::kRadius unless from_centre, clipped to [0, kRange]; then the
-    // noise, clipped >= 0.
+    // noise, clipped >= 0; then the dropout.
     std::array<float, kBeams> read(const Robot& robot);
 
 private:
     const World& world_;
-    double noise_;
+    SensorErrors errors_;
     double origin_;  // metres subtracted from the hit distance
-    Rng rng_;
+    Rng noise_rng_;
+    Rng dropout_rng_;
 };
 
 }  // namespace it2sim

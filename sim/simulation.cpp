@@ -22,8 +22,8 @@ int8_t end_kind(Outcome o)
 }  // namespace
 
 Simulation::Simulation(const Options& opt, const Map& map, Robot& robot, RangeSensor& sensor,
-                       Link& link)
-    : opt_(opt), map_(map), robot_(robot), sensor_(sensor), link_(link)
+                       Actuators& actuators, Link& link)
+    : opt_(opt), map_(map), robot_(robot), sensor_(sensor), actuators_(actuators), link_(link)
 {
 }
 
@@ -100,7 +100,8 @@ bool Simulation::run_episode(int index, bool eval)
         if (flag != Outcome::none) {
             break;  // the answer to the terminal frame carried the last reward
         }
-        last = robot_.drive(cmd.left_mps, cmd.right_mps, kDt, map_.goal, kGoalRadius);
+        const Wheels w = actuators_.drive(cmd.left_mps, cmd.right_mps);
+        last = robot_.drive(w.left_mps, w.right_mps, kDt, map_.goal, kGoalRadius);
         pace();
         ++step;
         ++sim_steps_;

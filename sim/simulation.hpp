@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 
+#include "actuators.hpp"
 #include "hal.h"  // the robot's constants, shared with the firmware and tools
 #include "link.hpp"
 #include "map.hpp"
@@ -23,7 +24,8 @@ public:
     static constexpr double kResendS = 0.2;       // republish an unanswered frame after this
     static constexpr int kDoneRepeats = 3;        // the done frame gets no answer: send it thrice
 
-    Simulation(const Options& opt, const Map& map, Robot& robot, RangeSensor& sensor, Link& link);
+    Simulation(const Options& opt, const Map& map, Robot& robot, RangeSensor& sensor,
+               Actuators& actuators, Link& link);
 
     // Returns the exit status: 0 when every episode ran, 3 when the
     // controller fell silent (the error line already printed).
@@ -43,6 +45,7 @@ private:
     const Map& map_;
     Robot& robot_;
     RangeSensor& sensor_;
+    Actuators& actuators_;
     Link& link_;
 
     int32_t next_seq_ = 0;

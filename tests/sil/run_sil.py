@@ -544,6 +544,7 @@ def test_the_paper_maps_are_shipped():
 import ctl_cases  # noqa: E402,F401  (registers its cases)
 import input_cases  # noqa: E402,F401  (registers its cases)
 import bus_cases  # noqa: E402,F401  (the shared bus: run id, CRC, hostile publisher)
+import uncertainty_cases  # noqa: E402,F401  (--dropout, --actuator-noise beside --noise)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
