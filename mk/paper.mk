@@ -39,7 +39,7 @@ PAPER_DOC   := docs/results.md
 # matplotlib and friends: the same pinned list as the viz fragment when it
 # is there (tools/viz/requirements.txt), else the same top-level pins; a
 # stamp of our own, so neither fragment's stamp decides for the other.
-PAPER_PY_PINS  := matplotlib==3.11.2 numpy==2.4.6 pillow==13.0.0
+PAPER_PY_PINS  := matplotlib==3.11.2 numpy==2.4.6 pillow==13.0.0 scipy==1.17.1
 PAPER_PY_REQS  := $(wildcard tools/viz/requirements.txt)
 PAPER_PY_STAMP := $(VENV)/.paper-py.stamp
 
@@ -54,7 +54,12 @@ PAPER_ENGINE = $(if $(SWEEP_RAY),--engine ray $(if $(RAY_ADDRESS),--address $(RA
 PAPER_TEST  := $(HOST)/tests/paper-tests
 PAPER_SRCS  := $(sort $(wildcard tools/paper/*.py tests/paper/*.py)) tools/sweep tools/planner tools/figures tools/mapgen tools/curriculum tools/zeroshot
 
-TESTS_SIL += $(PAPER_TEST)
+# The type-2 study's statistics and tool (tools/type2-study): no sweep, no Ray.
+TYPE2_TEST := $(HOST)/tests/type2-tests
+TYPE2_SRCS := tests/paper/run_type2_tests.py tools/paper/type2.py tools/paper/stats.py \
+              tools/paper/sweep.py tools/type2-study
+
+TESTS_SIL += $(PAPER_TEST) $(TYPE2_TEST)
 
 .PHONY: sweep figures paper ray
 
@@ -76,8 +81,8 @@ paper: sweep ## the sweep, then the figures
 $(PAPER_PY_STAMP): $(PAPER_PY_REQS) $(LCM_STAMP)
 	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input \
 	  $(if $(PAPER_PY_REQS),-r $(PAPER_PY_REQS),$(PAPER_PY_PINS))
-	@$(VENV_PY) -c 'import matplotlib, numpy' || \
-	  { echo "error: paper.mk: matplotlib/numpy not importable after pip install" >&2; exit 1; }
+	@$(VENV_PY) -c 'import matplotlib, numpy, scipy' || \
+	  { echo "error: paper.mk: matplotlib/numpy/scipy not importable after pip install" >&2; exit 1; }
 	@touch $@
 
 $(RAY_STAMP): $(LCM_STAMP)
@@ -91,4 +96,10 @@ $(PAPER_TEST): $(PAPER_SRCS) $(SIM) $(HOST)/it2nav $(PAPER_PY_STAMP) $(RAY_STAMP
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
 	  'exec $(abspath $(VENV_PY)) $(abspath tests/paper/run_paper_tests.py) "$$@"' > $@
+	@chmod +x $@
+
+$(TYPE2_TEST): $(TYPE2_SRCS) $(PAPER_PY_STAMP)
+	@mkdir -p $(@D)
+	@printf '%s\n' '#!/bin/sh' \
+	  'exec $(abspath $(VENV_PY)) $(abspath tests/paper/run_type2_tests.py) "$$@"' > $@
 	@chmod +x $@
