@@ -237,5 +237,17 @@ def test_tool_writes_the_tables_and_a_figure():
         assert len(f.read().splitlines()) == 1 + 3
 
 
+@case
+def test_pairs_with_lists_only_that_algorithms_pairs_but_the_csv_keeps_every_pair():
+    out = os.path.join(TMP, "pairs-with")
+    fake_study(out)
+    p = subprocess.run([sys.executable, os.path.join(TOOLS, "type2-study"), out,
+                        "--pairs-with", "fnn-q"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "IT2FNN-Q - BP-Q" not in p.stdout, p.stdout
+    with open(os.path.join(out, "type2_pairs.csv")) as f:
+        assert len(f.read().splitlines()) == 1 + 3
+
+
 if __name__ == "__main__":
     sys.exit(cmocka_runner.main(CASES, sys.argv[1:]))

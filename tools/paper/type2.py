@@ -325,11 +325,13 @@ def figure(cells, rows, path):
     return path
 
 
-def write(out_dir, rows, cells, pairs):
-    """DIR/type2.md, type2_cells.csv, type2_pairs.csv; returns the Markdown."""
+def write(out_dir, rows, cells, pairs, pairs_with=None):
+    """DIR/type2.md (its pairs table only those with algorithm pairs_with,
+    when given; the CSV has every pair), type2_cells.csv, type2_pairs.csv;
+    returns the Markdown."""
     md = ("### Per cell\n\n" + cells_markdown(cells, rows) +
           "\n### Pairs (p raw (Holm), * = Holm-adjusted p < 0.05)\n\n" +
-          pairs_markdown(pairs, cells))
+          pairs_markdown(pairs, cells, pairs_with))
     for name, text in (("type2.md", md), ("type2_cells.csv", cells_csv(cells)),
                        ("type2_pairs.csv", pairs_csv(pairs))):
         with open(os.path.join(out_dir, name), "w") as f:
