@@ -423,6 +423,20 @@ def test_planner_refuses_a_missing_map_with_status_2():
 
 
 @case
+def test_fnn_q81_runs_share_the_setting_of_the_other_algorithms():
+    def result(algo, sets, rules):
+        constants = {"fnn.sets_per_input": sets, "fnn.rules": rules, "it2fnn.rules": 81}
+        return {"config": {"controller": {"algo": algo, "seed": 1, "agent.gamma": 0.9,
+                                          "constants": constants},
+                           "simulator": {"seed": 1, "noise": 0.0}}}
+    base = sweep.setting_key(result("it2fnn-q", 6, 1296))
+    assert sweep.setting_key(result("fnn-q81", 3, 81)) == base
+    other = result("fnn-q81", 3, 81)
+    other["config"]["controller"]["constants"]["it2fnn.rules"] = 256
+    assert sweep.setting_key(other) != base  # another build's constant still counts
+
+
+@case
 def test_planner_paths_on_shipped_maps_keep_the_disc_clear():
     for path in SHIPPED + [SMALL_MAP]:
         check_path(path, plan_json(path))

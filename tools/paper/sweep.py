@@ -61,9 +61,13 @@ PATH_RATIO_TARGET = 1.2
 RUN_TIMEOUT_S = 3600
 CONFIG_ID_RE = re.compile(r"[0-9a-f]{12}")
 # Settings with columns of their own: left out of the settings column and
-# of the setting a reward range is taken over.
+# of the setting a reward range is taken over. The type-1 FNN's sizes go
+# with the algorithm (fnn-q81's 81 rules, every other run FNN-Q's 1296), so
+# that fnn-q81 shares one range with the other algorithms of its setting.
 OWN_COLUMNS = {("controller", "algo"), ("controller", "seed"),
-               ("simulator", "seed"), ("simulator", "noise")}
+               ("simulator", "seed"), ("simulator", "noise"),
+               ("controller", "constants.fnn.sets_per_input"),
+               ("controller", "constants.fnn.rules")}
 
 
 class UsageError(Exception):
