@@ -161,6 +161,14 @@
 #define IT2_WITH_BASELINES 1
 #endif
 
+/* Policy selection (app/it2_select.h) keeps a second copy of the
+ * parameters. The MCU image sets this to 0 and leaves it out: the copy
+ * (1.7 KiB for IT2FNN-Q) would take its static RAM past the 4 KiB budget
+ * (make size); there, a run asking for --select-best is refused. */
+#ifndef IT2_WITH_SELECT
+#define IT2_WITH_SELECT 1
+#endif
+
 #if IT2_RULES > KM_MAX_RULES
 #error "IT2_RULES exceeds KM_MAX_RULES"
 #endif

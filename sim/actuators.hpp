@@ -23,9 +23,17 @@ public:
     // right; with F = 0 none, and the commanded speeds unchanged.
     Wheels drive(double left_mps, double right_mps);
 
+    // As RangeSensor's: periodic evaluations draw from a stream of their
+    // own, started afresh for each.
+    void begin_probe(int after_episode);
+    void end_probe();
+
 private:
     double noise_;
-    Rng rng_;
+    uint64_t seed_;
+    Rng rng_;        // training episodes and the final evaluation
+    Rng probe_rng_;  // the current periodic evaluation
+    bool probing_ = false;
 };
 
 }  // namespace it2sim

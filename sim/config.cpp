@@ -20,6 +20,7 @@ std::string config_json(const Options& opt)
     c["dropout"] = opt.dropout;
     c["range_origin"] = opt.range_from_centre ? "centre" : "surface";
     c["max_steps"] = opt.max_steps;
+    c["eval_every"] = opt.eval_every;
     c["peer_timeout_s"] = opt.peer_timeout_s;
     c["constants"] = {
         {"dt_s", Simulation::kDt},

@@ -15,12 +15,13 @@ namespace {
 const char kUsage[] =
     "usage: it2sim --map FILE [--lcm URL] [--episodes N] [--seed S] [--noise F]\n"
     "              [--actuator-noise F] [--dropout P] [--max-steps N] [--realtime] [--peer-timeout S] [--out FILE] [--quiet]\n"
-    "              [--range-origin surface|centre]\n"
+    "              [--range-origin surface|centre] [--eval-every K]\n"
     "       it2sim --map FILE --check\n"
     "       it2sim --map FILE --print-config [options]\n"
     "\n"
     "Box2D simulator for it2nav, in lockstep with a controller over LCM: N training\n"
-    "episodes, then one greedy evaluation episode. See docs/simulator.md.\n"
+    "episodes, then one greedy evaluation episode (and, with --eval-every K, one\n"
+    "after every K-th training episode). See docs/simulator.md.\n"
     "\n"
     "  --map FILE        map (JSON)\n"
     "  --lcm URL         LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)\n"
@@ -33,6 +34,8 @@ const char kUsage[] =
     "                    (default 0)\n"
     "  --range-origin O  ranges measured from the robot's centre (default) or its surface\n"
     "  --max-steps N     steps per episode before a timeout (default 2000)\n"
+    "  --eval-every K    a greedy evaluation episode after every K-th training episode;\n"
+    "                    0: none (default 0)\n"
     "  --realtime        pace one step per 0.1 s of wall time\n"
     "  --peer-timeout S  give up after S s without a motor command (default 5)\n"
     "  --out FILE        write the run's results as JSON\n"
@@ -60,6 +63,8 @@ const RunOption kRunOptions[] = {
     {"max-steps", "N", "steps per episode before a timeout (default 2000)"},
     {"peer-timeout", "S", "give up after S s without a motor command (default 5)"},
     {"realtime", nullptr, "pace one step per 0.1 s of wall time"},
+    {"eval-every", "K",
+     "a greedy evaluation episode after every K-th training episode; 0: none (default 0)"},
 };
 
 void list_options()
@@ -157,6 +162,13 @@ int parse_options(int argc, char** argv, Options* opt)
                 return usage_error("--max-steps needs an integer >= 1, got", v ? v : "nothing");
             }
             opt->max_steps = static_cast<int>(n);
+        } else if (std::strcmp(a, "--eval-every") == 0) {
+            const char* v = value();
+            if (!v || !parse_long(v, 0, 1000000, &n)) {
+                return usage_error("--eval-every needs an integer 0..1000000, got",
+                                   v ? v : "nothing");
+            }
+            opt->eval_every = static_cast<int>(n);
         } else if (std::strcmp(a, "--seed") == 0) {
             const char* v = value();
             if (!v || !parse_long(v, 0, INT64_MAX, &n)) {

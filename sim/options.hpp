@@ -16,6 +16,7 @@ struct Options {
     double dropout = 0.0;       // probability, [0, 1]
     bool range_from_centre = true;   // ranges from the centre (default), or the surface
     int max_steps = 2000;       // per episode, then a timeout
+    int eval_every = 0;         // a greedy evaluation after every K-th training episode; 0: none
     bool realtime = false;      // one step per dt of wall time
     double peer_timeout_s = 5.0;
     std::string out_path;       // "" = no --out

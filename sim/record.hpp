@@ -30,6 +30,13 @@ struct EvalRecord {
     std::vector<Point> path;       // centre at the start and after every step
 };
 
+// A periodic greedy evaluation (--eval-every): after_episode training
+// episodes were done when it ran.
+struct ProbeRecord {
+    int after_episode = 0;
+    EvalRecord eval;  // its path is not kept: only its length and clearance
+};
+
 // Motor commands dropped before anything looked at their content, by why
 // (Link; docs/simulator.md, "Drop rules").
 struct Drops {
@@ -43,9 +50,10 @@ struct Drops {
 struct RunRecord {
     std::vector<EpisodeRecord> episodes;  // training episodes completed
     std::optional<int> first_goal_episode;
+    std::vector<ProbeRecord> evals;       // periodic evaluations completed, in order
     std::optional<EvalRecord> eval;       // the greedy run, when it completed
     std::optional<EpisodeRecord> aborted; // the episode the silent controller cut short
-    bool aborted_eval = false;            // ... and whether it was the greedy run
+    bool aborted_eval = false;            // ... and whether it was an evaluation
     Drops dropped;
     bool complete = false;  // false when the controller fell silent
 };

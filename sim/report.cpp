@@ -60,6 +60,15 @@ std::string render(const RunInfo& info, const RunRecord& run)
     s += run.episodes.empty() ? "],\n" : "\n  ],\n";
     s += "  \"first_goal_episode\": " +
          (run.first_goal_episode ? std::to_string(*run.first_goal_episode) : "null") + ",\n";
+    s += "  \"evals\": [";
+    for (size_t i = 0; i < run.evals.size(); ++i) {
+        const ProbeRecord& p = run.evals[i];
+        s += i ? ",\n" : "\n";
+        s += "    {\"after_episode\": " + std::to_string(p.after_episode) + ", " +
+             episode_fields(p.eval.episode) + ", \"path_length_m\": " + num(p.eval.path_length_m) +
+             ", \"min_clearance_m\": " + num(p.eval.min_clearance_m) + "}";
+    }
+    s += run.evals.empty() ? "],\n" : "\n  ],\n";
     if (run.aborted) {
         const EpisodeRecord& a = *run.aborted;
         s += "  \"aborted\": {\"index\": " + std::to_string(a.index) +

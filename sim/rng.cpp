@@ -47,4 +47,10 @@ double Rng::uniform(double lo, double hi)
     return lo + (hi - lo) * u;
 }
 
+uint64_t probe_stream(uint64_t stream, int after_episode)
+{
+    constexpr uint64_t kProbeTag = 0x70726f6265ULL << 24;  // "probe"
+    return stream ^ (kProbeTag + static_cast<uint64_t>(after_episode));
+}
+
 }  // namespace it2sim

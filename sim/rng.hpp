@@ -22,4 +22,9 @@ private:
     uint64_t s_[4];
 };
 
+// The stream constant for consumer `stream` in the periodic evaluation
+// (--eval-every) run after `after_episode` training episodes: apart from
+// the training's stream and from every other evaluation's.
+uint64_t probe_stream(uint64_t stream, int after_episode);
+
 }  // namespace it2sim

@@ -13,8 +13,22 @@ constexpr uint64_t kDropoutStream = 0x64726f706f7574ULL;  // "dropout"
 RangeSensor::RangeSensor(const World& world, const SensorErrors& errors, uint64_t seed,
                          bool from_centre)
     : world_(world), errors_(errors), origin_(from_centre ? 0.0 : Robot::kRadius),
-      noise_rng_(seed, kNoiseStream), dropout_rng_(seed, kDropoutStream)
+      seed_(seed), noise_rng_(seed, kNoiseStream), dropout_rng_(seed, kDropoutStream),
+      probe_noise_rng_(seed, probe_stream(kNoiseStream, 0)),
+      probe_dropout_rng_(seed, probe_stream(kDropoutStream, 0))
 {
+}
+
+void RangeSensor::begin_probe(int after_episode)
+{
+    probe_noise_rng_ = Rng(seed_, probe_stream(kNoiseStream, after_episode));
+    probe_dropout_rng_ = Rng(seed_, probe_stream(kDropoutStream, after_episode));
+    probing_ = true;
+}
+
+void RangeSensor::end_probe()
+{
+    probing_ = false;
 }
 
 double RangeSensor::beam_angle(int i)
@@ -34,10 +48,12 @@ std::array<float, RangeSensor::kBeams> RangeSensor::read(const Robot& robot)
         double r = std::clamp(f * reach - origin_, 0.0, kRange);
         // Both draws are made whatever the other does, so each stream's
         // sequence depends on its own option only.
+        Rng& noise = probing_ ? probe_noise_rng_ : noise_rng_;
+        Rng& dropout = probing_ ? probe_dropout_rng_ : dropout_rng_;
         if (errors_.noise > 0.0) {
-            r = std::max(0.0, r * (1.0 + noise_rng_.uniform(-errors_.noise, errors_.noise)));
+            r = std::max(0.0, r * (1.0 + noise.uniform(-errors_.noise, errors_.noise)));
         }
-        if (errors_.dropout > 0.0 && dropout_rng_.uniform(0.0, 1.0) < errors_.dropout) {
+        if (errors_.dropout > 0.0 && dropout.uniform(0.0, 1.0) < errors_.dropout) {
             r = kRange;
         }
         out[static_cast<size_t>(i)] = static_cast<float>(r);

@@ -38,12 +38,24 @@ public:
     // noise, clipped >= 0; then the dropout.
     std::array<float, kBeams> read(const Robot& robot);
 
+    // Periodic evaluation episodes (--eval-every) draw their noise and
+    // dropout from streams of their own, started afresh for each
+    // (probe_stream): training reads the same with or without them, and
+    // an evaluation's draws do not depend on how many came before.
+    // end_probe() goes back to the training's streams where they stopped.
+    void begin_probe(int after_episode);
+    void end_probe();
+
 private:
     const World& world_;
     SensorErrors errors_;
     double origin_;  // metres subtracted from the hit distance
-    Rng noise_rng_;
+    uint64_t seed_;
+    Rng noise_rng_;    // training episodes and the final evaluation
     Rng dropout_rng_;
+    Rng probe_noise_rng_;  // the current periodic evaluation
+    Rng probe_dropout_rng_;
+    bool probing_ = false;
 };
 
 }  // namespace it2sim

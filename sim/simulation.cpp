@@ -31,16 +31,18 @@ int Simulation::run()
 {
     bool ok = true;
     for (int i = 0; ok && i < opt_.episodes; ++i) {
-        ok = run_episode(i, false);
+        ok = run_episode(i, Kind::training);
+        if (ok && opt_.eval_every > 0 && (i + 1) % opt_.eval_every == 0) {
+            ok = run_probe(i + 1);
+        }
     }
     if (ok) {
-        ok = run_episode(opt_.episodes, true);
+        ok = run_episode(opt_.episodes, Kind::final_eval);
     }
     // The done frame ends the run for the controller, also after an abort:
     // a controller that was only stalled stops instead of waiting on.
     const EpisodeRecord& last = ok ? record_.eval->episode : *record_.aborted;
-    it2nav::sensor_frame_t done = make_frame(last.index, last.steps, ok ? true : record_.aborted_eval,
-                                             Outcome::none);
+    it2nav::sensor_frame_t done = make_frame(episode_, last.steps, kind_, Outcome::none);
     done.done = 1;
     const it2nav::robot_pose_t pose = make_pose(done, Move{});  // standing still
     for (int k = 0; k < kDoneRepeats; ++k) {
@@ -60,12 +62,25 @@ int Simulation::run()
     return ok ? 0 : 3;
 }
 
-bool Simulation::run_episode(int index, bool eval)
+bool Simulation::run_probe(int after_episode)
 {
+    sensor_.begin_probe(after_episode);
+    actuators_.begin_probe(after_episode);
+    const bool ok = run_episode(after_episode, Kind::probe);
+    sensor_.end_probe();
+    actuators_.end_probe();
+    return ok;
+}
+
+bool Simulation::run_episode(int index, Kind kind)
+{
+    const bool eval = kind != Kind::training;
+    episode_ = next_episode_++;
+    kind_ = kind;
     robot_.place(map_.start);
     EpisodeRecord rec;
     rec.index = index;
-    publish_event(it2nav::episode_event_t::START, rec, eval);
+    publish_event(it2nav::episode_event_t::START, rec, kind);
 
     EvalRecord ev;
     if (eval) {
@@ -76,7 +91,7 @@ bool Simulation::run_episode(int index, bool eval)
     Outcome flag = Outcome::none;
     int step = 0;
     for (;;) {
-        const it2nav::sensor_frame_t frame = make_frame(index, step, eval, flag);
+        const it2nav::sensor_frame_t frame = make_frame(episode_, step, kind, flag);
         Command cmd;
         if (!link_.exchange(frame, make_pose(frame, last), kResendS, opt_.peer_timeout_s, &cmd)) {
             std::fprintf(stderr,
@@ -88,10 +103,10 @@ bool Simulation::run_episode(int index, bool eval)
             rec.outcome = Outcome::aborted;
             rec.steps = step;
             rec.sim_time_s = step * kDt;
-            publish_event(it2nav::episode_event_t::ABORTED, rec, eval);
+            publish_event(it2nav::episode_event_t::ABORTED, rec, kind);
             record_.aborted = rec;
             record_.aborted_eval = eval;
-            print_progress(rec, eval, eval ? &ev : nullptr);
+            print_progress(rec, kind, eval ? &ev : nullptr);
             return false;
         }
         if (step > 0) {
@@ -118,12 +133,17 @@ bool Simulation::run_episode(int index, bool eval)
     rec.outcome = flag;
     rec.steps = step;
     rec.sim_time_s = step * kDt;
-    publish_event(end_kind(flag), rec, eval);
+    publish_event(end_kind(flag), rec, kind);
 
     if (eval) {
         ev.episode = rec;
         ev.min_clearance_m = std::max(0.0, ev.min_clearance_m);
+    }
+    if (kind == Kind::final_eval) {
         record_.eval = ev;
+    } else if (kind == Kind::probe) {
+        ev.path.clear();
+        record_.evals.push_back({index, ev});
     } else {
         record_.episodes.push_back(rec);
         if (flag == Outcome::goal) {
@@ -133,18 +153,18 @@ bool Simulation::run_episode(int index, bool eval)
             }
         }
     }
-    print_progress(rec, eval, eval ? &ev : nullptr);
+    print_progress(rec, kind, eval ? &ev : nullptr);
     return true;
 }
 
-it2nav::sensor_frame_t Simulation::make_frame(int episode, int step, bool eval, Outcome flag)
+it2nav::sensor_frame_t Simulation::make_frame(int episode, int step, Kind kind, Outcome flag)
 {
     it2nav::sensor_frame_t f{};
     f.utime = sim_steps_ * kDtMicros;
     f.seq = next_seq_++;
     f.episode = episode;
     f.step = step;
-    f.eval = eval ? 1 : 0;
+    f.eval = static_cast<int8_t>(kind);
     const std::array<float, RangeSensor::kBeams> r = sensor_.read(robot_);
     std::copy(r.begin(), r.end(), f.ranges_m);
     f.range_max_m = static_cast<float>(RangeSensor::kRange);
@@ -175,26 +195,29 @@ it2nav::robot_pose_t Simulation::make_pose(const it2nav::sensor_frame_t& frame,
     return m;
 }
 
-void Simulation::publish_event(int8_t kind, const EpisodeRecord& e, bool eval)
+void Simulation::publish_event(int8_t event, const EpisodeRecord& e, Kind kind)
 {
     it2nav::episode_event_t m{};
     m.utime = sim_steps_ * kDtMicros;
     m.seq = next_event_seq_++;
-    m.kind = kind;
-    m.episode = e.index;
-    m.eval = eval ? 1 : 0;
+    m.kind = event;
+    m.episode = episode_;
+    m.eval = static_cast<int8_t>(kind);
     m.steps = e.steps;
     m.reward = static_cast<float>(e.reward);
     m.sim_time_s = static_cast<float>(e.sim_time_s);
     link_.publish(m);
 }
 
-void Simulation::print_progress(const EpisodeRecord& e, bool eval, const EvalRecord* ev) const
+void Simulation::print_progress(const EpisodeRecord& e, Kind kind, const EvalRecord* ev) const
 {
     if (opt_.quiet) {
         return;
     }
-    if (eval) {
+    if (kind == Kind::probe) {
+        std::printf("eval after %4d: %-9s steps %5d  reward %9.3f  path %.2f m\n", e.index,
+                    outcome_name(e.outcome), e.steps, e.reward, ev->path_length_m);
+    } else if (kind == Kind::final_eval) {
         std::printf("eval: %-9s steps %5d  reward %9.3f  time %.1f s  path %.2f m  clearance "
                     "%.3f m\n",
                     outcome_name(e.outcome), e.steps, e.reward, e.sim_time_s, ev->path_length_m,

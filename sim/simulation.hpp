@@ -1,5 +1,6 @@
 // The episode loop: frames out, commands in, one control step per answer;
-// training episodes, then one greedy evaluation, then the done frames.
+// training episodes (with --eval-every K, a greedy evaluation after every
+// K-th), then one greedy evaluation, then the done frames.
 #pragma once
 
 #include <chrono>
@@ -33,12 +34,18 @@ public:
 
     const RunRecord& record() const { return record_; }
 
+    // The frames' eval field: what the controller may do in the episode.
+    enum class Kind : int8_t { training = 0, final_eval = 1, probe = 2 };
+
 private:
-    bool run_episode(int index, bool eval);
-    it2nav::sensor_frame_t make_frame(int episode, int step, bool eval, Outcome flag);
+    // index: the training episode's index, the final evaluation's
+    // opt_.episodes, a probe's training episodes done.
+    bool run_episode(int index, Kind kind);
+    bool run_probe(int after_episode);
+    it2nav::sensor_frame_t make_frame(int episode, int step, Kind kind, Outcome flag);
     it2nav::robot_pose_t make_pose(const it2nav::sensor_frame_t& frame, const Move& last) const;
-    void publish_event(int8_t kind, const EpisodeRecord& e, bool eval);
-    void print_progress(const EpisodeRecord& e, bool eval, const EvalRecord* ev) const;
+    void publish_event(int8_t event, const EpisodeRecord& e, Kind kind);
+    void print_progress(const EpisodeRecord& e, Kind kind, const EvalRecord* ev) const;
     void pace();  // --realtime: after a move, wait out the rest of its dt
 
     const Options& opt_;
@@ -50,6 +57,9 @@ private:
 
     int32_t next_seq_ = 0;
     int32_t next_event_seq_ = 0;
+    int32_t next_episode_ = 0;  // frames' episode: +1 per episode of any kind
+    int32_t episode_ = 0;       // the current (or last) one's
+    Kind kind_ = Kind::training;  // ... and its kind
     int64_t sim_steps_ = 0;  // moves since the run began: utime = sim_steps_ * kDtMicros
     int goals_ = 0;          // training episodes that reached the goal
     RunRecord record_;

@@ -16,7 +16,12 @@ void it2_app_cfg_default(struct it2_app_cfg *cfg)
     it2_reward_cfg_default(&cfg->reward);
     it2_detour_cfg_default(&cfg->detour);
     it2_shield_cfg_default(&cfg->shield);
+    cfg->select_best = 0;
+    cfg->eval_random = 0;
 }
+
+/* The random evaluations' stream before it2_app_setup reseeds it. */
+#define IT2_APP_EVAL_SEED 0x5eed5eedu
 
 void it2_app_init(struct it2_app *app, const struct it2_agent *agent,
                   const struct it2_app_cfg *cfg)
@@ -29,6 +34,8 @@ void it2_app_init(struct it2_app *app, const struct it2_agent *agent,
     app->newest_step = INT32_MIN;
     it2_detour_init(&app->detour, &cfg->detour);
     it2_shield_init(&app->shield, &cfg->shield);
+    it2_select_init(&app->select);
+    it2_rng_seed(&app->eval_rng, IT2_APP_EVAL_SEED);
 }
 
 static enum it2_outcome it2_frame_outcome(const struct hal_frame *f)
@@ -133,6 +140,10 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
     } else {
         int explore = app->cfg.explore && !f->eval;
         err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);
+        if (err == IT2_OK && f->eval && app->cfg.eval_random) {
+            a = (unsigned)it2_rng_below(&app->eval_rng, IT2_N_OUT);
+            it2_agent_override(&app->agent, a);
+        }
     }
     if (err == IT2_OK) {
         /* The shield has the last word over policy and detour alike; what
@@ -149,6 +160,24 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
         cmd->action = (int32_t)a;
     }
     return err;
+}
+
+/* Policy selection: a periodic evaluation that ends offers its
+ * parameters; the final evaluation starts from the best one offered. No
+ * learning happens in evaluations, so restoring at each of its fresh
+ * starts gives the same parameters. */
+static void it2_app_select(struct it2_app *app, const struct hal_frame *f, int continues,
+                           enum it2_outcome outcome)
+{
+    if (!app->cfg.select_best) {
+        return;
+    }
+    if (f->eval == IT2_EVAL_PERIODIC && outcome != IT2_OUTCOME_NONE) {
+        (void)it2_select_offer(&app->select, &app->agent.model,
+                               outcome == IT2_OUTCOME_GOAL, f->step, f->episode);
+    } else if (f->eval == IT2_EVAL_FINAL && !continues) {
+        (void)it2_select_restore(&app->select, &app->agent.model);
+    }
 }
 
 int it2_app_step(struct it2_app *app, const struct hal_frame *f,
@@ -182,6 +211,7 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
                                           f->goal_dist_m, app->d_min_prev,
                                           d_min, f->range_max_m, outcome)
                              : 0.0f;
+    it2_app_select(app, f, continues, outcome);
     err = it2_app_act(app, f, x, reward, outcome, d_min, cmd);
     if (stale) {
         /* Which answer to this (episode, step) the world obeyed is not

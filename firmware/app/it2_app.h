@@ -9,6 +9,8 @@
 #include "hal.h"
 #include "agent/it2_agent.h"
 #include "agent/it2_reward.h"
+#include "app/it2_select.h"
+#include "common/it2_rng.h"
 #include "nav/it2_detour.h"
 #include "nav/it2_shield.h"
 
@@ -19,9 +21,15 @@ struct it2_app_cfg {
     struct it2_reward_cfg reward;
     struct it2_detour_cfg detour; /* boundary following, off by default */
     struct it2_shield_cfg shield; /* safety shield, on by default */
+    uint8_t select_best;         /* 1: the final evaluation (and the saved
+                                    parameters) use the best periodic one's */
+    uint8_t eval_random;         /* 1: evaluations act uniformly at random
+                                    (through the shield): the floor of the
+                                    learning-speed measure */
 };
 
-/* Learn and explore on, a 5 s peer timeout, the spec's reward. */
+/* Learn and explore on, a 5 s peer timeout, the spec's reward, no policy
+ * selection, greedy evaluations. */
 void it2_app_cfg_default(struct it2_app_cfg *cfg);
 
 /* The centre moves at most beta dt (0.2 m) in a control step, so the goal
@@ -63,11 +71,22 @@ struct it2_app {
     int32_t newest_step;    /* far; no transition ends at or before it */
     uint32_t bad_frames;   /* frames rejected: the sum of input.bad_* */
     struct it2_app_input input;
+    struct it2_select select;  /* best periodic evaluation (cfg.select_best) */
+    struct it2_rng eval_rng;   /* actions of random evaluations (cfg.eval_random),
+                                  apart from the exploration stream */
 };
 
-/* Bind the loop to an agent that is already initialised. */
+/* Bind the loop to an agent that is already initialised. The random
+ * evaluations' stream starts from a fixed seed; it2_app_setup reseeds it
+ * from the run's seed. */
+
 void it2_app_init(struct it2_app *app, const struct it2_agent *agent,
                   const struct it2_app_cfg *cfg);
+
+/* The frames' eval field (hal_frame.eval). */
+#define IT2_EVAL_NONE 0u     /* a training episode */
+#define IT2_EVAL_FINAL 1u    /* the greedy run after training */
+#define IT2_EVAL_PERIODIC 2u /* a greedy run between training episodes */
 
 /* Answer one frame. On a frame that cannot be trusted the command stops the
  * motors, the pending transition is dropped, and IT2_E_RANGE is returned;

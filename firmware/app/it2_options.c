@@ -62,6 +62,14 @@ const struct it2_option it2_options[] = {
     { "shield-margin", "shield.margin_m",
       "safety shield: clearance in metres the next move must keep; 0: off (0.1)",
       IT2_OPT_AT(app.shield.margin_m), IT2_OPT_F32, 0, 0.0f, 2.0f },
+    { "select-best", "select_best",
+      "final evaluation and saved parameters from the best periodic evaluation (off)",
+      IT2_OPT_AT(app.select_best), IT2_OPT_SET, 1, 0.0f, 1.0f },
+    { "no-select-best", "select_best", "the last training episode's parameters (the default)",
+      IT2_OPT_AT(app.select_best), IT2_OPT_SET, 0, 0.0f, 1.0f },
+    { "random-eval", "eval_random",
+      "evaluations act uniformly at random through the shield: the learning-speed floor",
+      IT2_OPT_AT(app.eval_random), IT2_OPT_SET, 1, 0.0f, 1.0f },
 };
 
 const unsigned it2_options_count = sizeof it2_options / sizeof it2_options[0];

@@ -43,7 +43,8 @@ struct hal_frame {
     float range_max_m;            /* sensor range D, metres */
     float goal_dist_m;            /* metres from the robot centre to the goal */
     float goal_angle_rad;         /* goal bearing from the heading, (-pi, pi], left + */
-    uint8_t eval;                 /* 1: greedy evaluation, no exploration, no learning */
+    uint8_t eval;                 /* 1: the greedy evaluation after training, 2: a
+                                     periodic one; no exploration, no learning */
     uint8_t collision;            /* the last move touched an obstacle (terminal) */
     uint8_t goal_reached;         /* the last move reached the goal (terminal) */
     uint8_t timeout;              /* the episode hit its step limit */

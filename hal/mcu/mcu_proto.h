@@ -47,7 +47,7 @@
 #include "hal.h"
 #include "app/it2_setup.h"
 
-#define MCU_PROTO_VERSION 4u
+#define MCU_PROTO_VERSION 5u
 #define MCU_SYNC0 0xA5u
 #define MCU_SYNC1 0x5Au
 

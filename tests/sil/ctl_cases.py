@@ -257,7 +257,8 @@ def test_short_training_run_writes_a_valid_result():
         assert p.returncode == 0, p.stderr
         r = json.load(open(os.path.join(tmp, "result.json")))
         assert list(r) == ["map", "algo", "seed", "noise", "episodes",
-                           "first_goal_episode", "eval", "complete", "config", "map_sha256",
+                           "first_goal_episode", "eval", "complete", "evals",
+                           "greedy_goal_episode", "config", "map_sha256",
                            "config_id", "version"], list(r)
         assert r["complete"] is True
         assert r["algo"] == "it2fnn-q" and r["seed"] == 4 and r["noise"] == 0.05

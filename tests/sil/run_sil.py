@@ -545,6 +545,7 @@ import ctl_cases  # noqa: E402,F401  (registers its cases)
 import input_cases  # noqa: E402,F401  (registers its cases)
 import bus_cases  # noqa: E402,F401  (the shared bus: run id, CRC, hostile publisher)
 import uncertainty_cases  # noqa: E402,F401  (--dropout, --actuator-noise beside --noise)
+import select_cases  # noqa: E402,F401  (periodic evaluations, policy selection)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -47,6 +47,9 @@ static int observed(const struct it2_app *app, const char *name, float *out)
         { "detour-follow", c->detour.follow_m },
         { "detour-hit", c->detour.hit_m },
         { "shield-margin", c->shield.margin_m },
+        { "select-best", (float)c->select_best },
+        { "no-select-best", (float)c->select_best },
+        { "random-eval", (float)c->eval_random },
         /* the detour layer and the shield copy their configuration once more */
         { "detour-stall", (float)app->detour.cfg.stall_steps },
         { "shield-margin", app->shield.cfg.margin_m },

@@ -101,3 +101,25 @@ def quantiles(v):
 
     return {"median": q(0.5), "q1": q(0.25), "q3": q(0.75),
             "min": v[0], "max": v[-1], "reps": n}
+
+
+def median_ci(xs, level=0.95):
+    """(n, median, lo, hi) of xs, which may hold math.inf (a run that never
+    got there): the median, and the distribution-free interval of the
+    order statistics x_(k), x_(n+1-k) with the largest k whose binomial
+    tail P(Bin(n, 1/2) < k) stays within (1 - level) / 2; lo/hi None when
+    n is too small for one. A median or bound of inf is reported as it is."""
+    ys = sorted(xs)
+    n = len(ys)
+    if n == 0:
+        return 0, None, None, None
+    mid = ys[(n - 1) // 2] if n % 2 else 0.5 * (ys[n // 2 - 1] + ys[n // 2])
+    tail, k, below = (1.0 - level) / 2.0, 0, 0.0
+    while k < n:
+        below += math.comb(n, k) / 2.0 ** n  # P(Bin(n, 1/2) <= k), i.e. < k + 1
+        if below > tail:
+            break
+        k += 1
+    if k == 0:
+        return n, mid, None, None
+    return n, mid, ys[k - 1], ys[n - k]

@@ -617,6 +617,8 @@ def run_metrics(run, ranges, shortest):
         "shortest_m": sp,
         "path_ratio": ratio,
         "eval_min_clearance_m": ev.get("min_clearance_m"),
+        "evals": len(r.get("evals") or []),
+        "greedy_goal_episode": r.get("greedy_goal_episode"),
     }
 
 
@@ -635,6 +637,13 @@ def group_metrics(rows):
     g["train_collisions"] = stats.mean_ci([r["train_collisions"] for r in rows])
     g["path_ratio"] = stats.mean_ci(ratios)
     g["path_ratio_within"] = sum(x <= PATH_RATIO_TARGET for x in ratios)
+    # Periodic evaluations (it2sim --eval-every): a run whose greedy policy
+    # never reached the goal counts as later than any that did.
+    probed = [r for r in rows if r["evals"]]
+    g["evals"] = sum(r["evals"] for r in probed)
+    g["greedy_goal_never"] = sum(r["greedy_goal_episode"] is None for r in probed)
+    g["greedy_goal"] = stats.median_ci([math.inf if r["greedy_goal_episode"] is None
+                                        else r["greedy_goal_episode"] for r in probed])
     return g
 
 
@@ -718,6 +727,29 @@ def summary_markdown(groups):
     return "\n".join(lines) + "\n"
 
 
+def _episode(x):
+    return "never" if x == math.inf else "%g" % x
+
+
+def learning_markdown(groups):
+    """The table of the groups with periodic evaluations, or ""."""
+    probed = [(k, g) for k, g in groups if g["evals"]]
+    if not probed:
+        return ""
+    lines = ["", "Periodic greedy evaluations (it2sim --eval-every): the training episodes "
+             "done before the first one that reached the goal, median [95% interval], "
+             "over the runs.", "",
+             "| map | algo | noise | config | settings | runs | evaluations | "
+             "greedy goal episode | never reached |", "|" + "---|" * 9]
+    for (key, algo, noise, cid), g in probed:
+        n, med, lo, hi = g["greedy_goal"]
+        cell = _episode(med) + ("" if lo is None else " [%s, %s]" % (_episode(lo), _episode(hi)))
+        lines.append("| %s | %s | %g | %s | %s | %d | %d | %s | %d |" % (
+            key, algo, noise, cid, _md(g["settings"] or "defaults"), n, g["evals"], cell,
+            g["greedy_goal_never"]))
+    return "\n".join(lines) + "\n"
+
+
 def _csv(rows, header):
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -753,7 +785,7 @@ def summarize(out, stream=sys.stdout):
                  for m in metrics]
     _write_atomic(os.path.join(out, "runs.csv"), _csv(runs_rows, RUN_COLUMNS))
     _write_atomic(os.path.join(out, "summary.csv"), _csv(summary_rows(groups), SUMMARY_COLUMNS))
-    md = summary_markdown(groups)
+    md = summary_markdown(groups) + learning_markdown(groups)
     _write_atomic(os.path.join(out, "summary.md"), md)
     print(md, end="", file=stream)
     print("summary: %d runs in %d groups -> %s, %s, %s%s" % (

@@ -1,0 +1,71 @@
+#include "app/it2_select.h"
+
+#include <string.h>
+
+#include "it2_err.h"
+#include "net/it2fnn.h"
+#if IT2_WITH_BASELINES
+#include "net/fnn.h"
+#include "net/mlp.h"
+#endif
+
+#if IT2_WITH_SELECT
+/* Room for the parameters of any network of the build, aligned as they
+ * are; one snapshot, as the firmware runs one network at a time. */
+union it2_select_store {
+    struct it2fnn_params it2fnn;
+#if IT2_WITH_BASELINES
+    struct fnn_params fnn;
+    struct mlp_params mlp;
+#endif
+};
+
+static union it2_select_store it2_select_store;
+#define IT2_SELECT_ROOM ((void *)&it2_select_store)
+#define IT2_SELECT_CAPACITY (sizeof it2_select_store)
+#else
+#define IT2_SELECT_ROOM NULL
+#define IT2_SELECT_CAPACITY 0u
+#endif
+
+unsigned it2_select_capacity(void)
+{
+    return (unsigned)IT2_SELECT_CAPACITY;
+}
+
+void it2_select_init(struct it2_select *sel)
+{
+    memset(sel, 0, sizeof *sel);
+}
+
+static int it2_select_better(const struct it2_select *sel, int goal, int32_t steps)
+{
+    return goal && (!sel->have || steps < sel->steps);
+}
+
+int it2_select_offer(struct it2_select *sel, const struct it2_model *m, int goal,
+                     int32_t steps, int32_t episode)
+{
+    void *room = IT2_SELECT_ROOM;
+    if (room == NULL || m->params_size > IT2_SELECT_CAPACITY) {
+        return IT2_E_NOMEM;
+    }
+    if (!it2_select_better(sel, goal, steps)) {
+        return 0;
+    }
+    memcpy(room, m->params, m->params_size);
+    sel->have = 1;
+    sel->steps = steps;
+    sel->episode = episode;
+    return 1;
+}
+
+int it2_select_restore(const struct it2_select *sel, struct it2_model *m)
+{
+    const void *room = IT2_SELECT_ROOM;
+    if (!sel->have || room == NULL) {
+        return IT2_E_NODATA;
+    }
+    memcpy(m->params, room, m->params_size);
+    return IT2_OK;
+}
