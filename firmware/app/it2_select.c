@@ -21,16 +21,15 @@ union it2_select_store {
 };
 
 static union it2_select_store it2_select_store;
-#define IT2_SELECT_ROOM ((void *)&it2_select_store)
-#define IT2_SELECT_CAPACITY (sizeof it2_select_store)
-#else
-#define IT2_SELECT_ROOM NULL
-#define IT2_SELECT_CAPACITY 0u
 #endif
 
 unsigned it2_select_capacity(void)
 {
-    return (unsigned)IT2_SELECT_CAPACITY;
+#if IT2_WITH_SELECT
+    return (unsigned)sizeof it2_select_store;
+#else
+    return 0u;
+#endif
 }
 
 void it2_select_init(struct it2_select *sel)
@@ -38,6 +37,7 @@ void it2_select_init(struct it2_select *sel)
     memset(sel, 0, sizeof *sel);
 }
 
+#if IT2_WITH_SELECT
 static int it2_select_better(const struct it2_select *sel, int goal, int32_t steps)
 {
     return goal && (!sel->have || steps < sel->steps);
@@ -46,14 +46,13 @@ static int it2_select_better(const struct it2_select *sel, int goal, int32_t ste
 int it2_select_offer(struct it2_select *sel, const struct it2_model *m, int goal,
                      int32_t steps, int32_t episode)
 {
-    void *room = IT2_SELECT_ROOM;
-    if (room == NULL || m->params_size > IT2_SELECT_CAPACITY) {
+    if (m->params_size > sizeof it2_select_store) {
         return IT2_E_NOMEM;
     }
     if (!it2_select_better(sel, goal, steps)) {
         return 0;
     }
-    memcpy(room, m->params, m->params_size);
+    memcpy(&it2_select_store, m->params, m->params_size);
     sel->have = 1;
     sel->steps = steps;
     sel->episode = episode;
@@ -62,10 +61,29 @@ int it2_select_offer(struct it2_select *sel, const struct it2_model *m, int goal
 
 int it2_select_restore(const struct it2_select *sel, struct it2_model *m)
 {
-    const void *room = IT2_SELECT_ROOM;
-    if (!sel->have || room == NULL) {
+    if (!sel->have) {
         return IT2_E_NODATA;
     }
-    memcpy(m->params, room, m->params_size);
+    memcpy(m->params, &it2_select_store, m->params_size);
     return IT2_OK;
 }
+#else
+/* Without the storage nothing is ever held. */
+int it2_select_offer(struct it2_select *sel, const struct it2_model *m, int goal,
+                     int32_t steps, int32_t episode)
+{
+    (void)sel;
+    (void)m;
+    (void)goal;
+    (void)steps;
+    (void)episode;
+    return IT2_E_NOMEM;
+}
+
+int it2_select_restore(const struct it2_select *sel, struct it2_model *m)
+{
+    (void)sel;
+    (void)m;
+    return IT2_E_NODATA;
+}
+#endif
