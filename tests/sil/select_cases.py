@@ -29,8 +29,9 @@ def params(out):
 
 @case
 def test_eval_every_k_evaluates_after_every_kth_episode_and_leaves_training_byte_identical():
+    errors = ("--actuator-noise", "0.1", "--dropout", "0.05")  # every stream of the simulator
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
-        plain, probed = run(a, 7), run(b, 7, "--eval-every", "3")
+        plain, probed = run(a, 7, *errors), run(b, 7, *errors, "--eval-every", "3")
         assert [e["after_episode"] for e in probed["evals"]] == [3, 6], probed["evals"]
         assert probed["episodes"] == plain["episodes"]
         assert probed["eval"] == plain["eval"]
