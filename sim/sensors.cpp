@@ -48,13 +48,15 @@ std::array<float, RangeSensor::kBeams> RangeSensor::read(const Robot& robot)
         double r = std::clamp(f * reach - origin_, 0.0, kRange);
         // Both draws are made whatever the other does, so each stream's
         // sequence depends on its own option only.
-        Rng& noise = probing_ ? probe_noise_rng_ : noise_rng_;
-        Rng& dropout = probing_ ? probe_dropout_rng_ : dropout_rng_;
         if (errors_.noise > 0.0) {
+            Rng& noise = probing_ ? probe_noise_rng_ : noise_rng_;
             r = std::max(0.0, r * (1.0 + noise.uniform(-errors_.noise, errors_.noise)));
         }
-        if (errors_.dropout > 0.0 && dropout.uniform(0.0, 1.0) < errors_.dropout) {
-            r = kRange;
+        if (errors_.dropout > 0.0) {
+            Rng& dropout = probing_ ? probe_dropout_rng_ : dropout_rng_;
+            if (dropout.uniform(0.0, 1.0) < errors_.dropout) {
+                r = kRange;
+            }
         }
         out[static_cast<size_t>(i)] = static_cast<float>(r);
     }
