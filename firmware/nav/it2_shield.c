@@ -97,13 +97,16 @@ unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
     const float keep2 = keep * keep;
     const float now2 = it2_shield_nearest2(&pts, 0.0f, 0.0f);
     const float step_m = speed * IT2_DT_S;
+    /* The chosen action's sweep first: nearly always it is admissible
+     * (keeps the margin, or at least gets no nearer) and the others' sweeps,
+     * four fifths of the work, are never needed. */
+    const float chosen2 = it2_shield_sweep2(&pts, step_m, chosen);
+    if (chosen2 >= keep2 || chosen2 >= now2) {
+        return chosen;
+    }
     float sweep2[IT2_N_OUT];
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
-        sweep2[a] = it2_shield_sweep2(&pts, step_m, a);
-    }
-    /* Admissible: keeps the margin, or at least gets no nearer. */
-    if (sweep2[chosen] >= keep2 || sweep2[chosen] >= now2) {
-        return chosen;
+        sweep2[a] = a == chosen ? chosen2 : it2_shield_sweep2(&pts, step_m, a);
     }
     unsigned best = IT2_N_OUT, safest = 0;
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
