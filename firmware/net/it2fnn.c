@@ -16,11 +16,14 @@ static int finite(float x)
     return x - x == 0.0f;
 }
 
-/* Kept out of line to bound the stack (see learn). */
+/* Kept out of line to bound the stack (see learn); inlined where the
+ * caller's loop keeps the arguments in registers (grade_grads). */
 #if defined(__GNUC__)
 #define IT2_NOINLINE __attribute__((noinline))
+#define IT2_INLINE static inline __attribute__((always_inline))
 #else
 #define IT2_NOINLINE
+#define IT2_INLINE static inline
 #endif
 
 /* The rule base, chosen here once so the hot path has no branch on it. */
@@ -43,6 +46,7 @@ static void fire_rules(const float *mu, float *f)
         n *= IT2_SETS;
     }
 }
+#if IT2_N_IN != 4 /* four inputs: grade_grads indexes the grades itself */
 /* it2_rules_grid_sets in 32-bit arithmetic (r < IT2_RULES), where each
  * constant division is a multiply and a shift. */
 static void rule_sets(size_t r, size_t sets[IT2_N_IN])
@@ -54,6 +58,7 @@ static void rule_sets(size_t r, size_t sets[IT2_N_IN])
         u /= IT2_SETS;
     }
 }
+#endif
 #elif IT2_RULE_BASE == IT2_RULES_DIAGONAL
 static void fire_rules(const float *mu, float *f)
 {
@@ -220,32 +225,6 @@ static void firing_grad(const struct bwd *b, size_t p, float *g_lo,
     *g_hi = (p < b->l ? d_l : 0.0f) + (p < b->r ? 0.0f : d_r);
 }
 
-/* it2_rules_others of the rule using sets[]: the product of the grades
- * of its sets of every input but i. For four inputs written out with the
- * products it2_rules_others forms, in its association (prefix times
- * suffix, x * 1 exact), so the same bits without its loops and call:
- * [(m3 m2) m1, m0 (m3 m2), (m0 m1) m3, (m0 m1) m2], 6 products not 12. */
-#if IT2_N_IN == 4
-static void others_of(const float *mu, const size_t sets[IT2_N_IN],
-                      float o[IT2_N_IN])
-{
-    float m0 = mu[sets[0]], m1 = mu[IT2_SETS + sets[1]];
-    float m2 = mu[2 * IT2_SETS + sets[2]], m3 = mu[3 * IT2_SETS + sets[3]];
-    float p01 = m0 * m1, p32 = m3 * m2;
-
-    o[0] = p32 * m1;
-    o[1] = m0 * p32;
-    o[2] = p01 * m3;
-    o[3] = p01 * m2;
-}
-#else
-static void others_of(const float *mu, const size_t sets[IT2_N_IN],
-                      float o[IT2_N_IN])
-{
-    it2_rules_others(mu, IT2_SETS, sets, o);
-}
-#endif
-
 /* dQ/dmu of every lower and upper grade at the last firing, summed over
  * the rules that share each set (product rule through the firings). */
 struct grade_grads {
@@ -253,6 +232,52 @@ struct grade_grads {
     float hi[N_GRADES];
 };
 
+#if IT2_RULE_BASE == IT2_RULES_GRID && IT2_N_IN == 4
+/* The grid with four inputs, written out (the hot loop of the update):
+ * rule u uses set u % K of input 0, (u / K) % K of input 1, and so on.
+ * Each grade's gradient gains g times the product of the rule's other
+ * grades, formed as it2_rules_others forms them (prefix times suffix,
+ * x * 1 exact): [(m3 m2) m1, m0 (m3 m2), (m0 m1) m3, (m0 m1) m2], 6
+ * products not 12. */
+IT2_INLINE void add_rule(const float *mu, float *acc, const size_t m[IT2_N_IN],
+                         float g)
+{
+    float m0 = mu[m[0]], m1 = mu[m[1]], m2 = mu[m[2]], m3 = mu[m[3]];
+    float p01 = m0 * m1, p32 = m3 * m2;
+
+    acc[m[0]] += g * (p32 * m1);
+    acc[m[1]] += g * (m0 * p32);
+    acc[m[2]] += g * (p01 * m3);
+    acc[m[3]] += g * (p01 * m2);
+}
+
+/* Rules are visited in sorted order, as every accumulator's sum must be
+ * (that order fixes its bits). A firing gradient of zero adds +-0 times
+ * finite grades to each of its sums, which leaves them as they are (a
+ * sum that starts at +0 never becomes -0), so it is skipped: the upper
+ * firing's is zero for every rule between the switch points l and r. */
+static void grade_grads(const struct it2fnn *net, const struct bwd *b,
+                        struct grade_grads *gg)
+{
+    for (size_t m = 0; m < N_GRADES; m++)
+        gg->lo[m] = gg->hi[m] = 0.0f;
+    for (size_t p = 0; p < IT2_RULES; p++) {
+        unsigned u = b->order[p];
+        size_t m[IT2_N_IN];
+        float g_lo, g_hi;
+
+        m[0] = u % IT2_SETS;
+        m[1] = IT2_SETS + (u / IT2_SETS) % IT2_SETS;
+        m[2] = 2 * IT2_SETS + (u / (IT2_SETS * IT2_SETS)) % IT2_SETS;
+        m[3] = 3 * IT2_SETS + u / (IT2_SETS * IT2_SETS * IT2_SETS);
+        firing_grad(b, p, &g_lo, &g_hi);
+        if (g_lo != 0.0f)
+            add_rule(net->grade_lo, gg->lo, m, g_lo);
+        if (g_hi != 0.0f)
+            add_rule(net->grade_hi, gg->hi, m, g_hi);
+    }
+}
+#else
 static void grade_grads(const struct it2fnn *net, const struct bwd *b,
                         struct grade_grads *gg)
 {
@@ -264,14 +289,15 @@ static void grade_grads(const struct it2fnn *net, const struct bwd *b,
 
         firing_grad(b, p, &g_lo, &g_hi);
         rule_sets(b->order[p], sets);
-        others_of(net->grade_lo, sets, o_lo);
-        others_of(net->grade_hi, sets, o_hi);
+        it2_rules_others(net->grade_lo, IT2_SETS, sets, o_lo);
+        it2_rules_others(net->grade_hi, IT2_SETS, sets, o_hi);
         for (size_t i = 0; i < IT2_N_IN; i++) {
             gg->lo[i * IT2_SETS + sets[i]] += g_lo * o_lo[i];
             gg->hi[i * IT2_SETS + sets[i]] += g_hi * o_hi[i];
         }
     }
 }
+#endif
 
 /* it2_gauss_deriv's derivatives of the Gaussian N(m, sigma; x) whose value
  * n the firing already computed: the same operations after the exp. */
