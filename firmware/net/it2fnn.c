@@ -36,12 +36,21 @@ static void fire_rules(const float *mu, float *f)
     size_t n = 1;
 
     f[0] = 1.0f;
+    /* Unrolled over the inputs, so that each level's n is a constant. */
+#if defined(__GNUC__)
+#pragma GCC unroll 8
+#endif
     for (size_t i = 0; i < IT2_N_IN; i++) {
-        const float *m = mu + i * IT2_SETS;
         for (size_t j = IT2_SETS; j-- > 0;) {
+            /* In a local: the grades are not the firings, but the compiler
+             * must assume they may be and would load m_j per product. */
+            const float m_j = mu[i * IT2_SETS + j];
             float *out = f + j * n;
+#if defined(__GNUC__)
+#pragma GCC unroll 3
+#endif
             for (size_t p = 0; p < n; p++)
-                out[p] = f[p] * m[j];
+                out[p] = f[p] * m_j;
         }
         n *= IT2_SETS;
     }
@@ -392,6 +401,27 @@ static void stepped_set(const struct it2fnn *net, const float x[IT2_N_IN],
     out->sigma = s->sigma + net->rates.sigma * e * g.sigma;
 }
 
+/* 1 if every weight w + ew g stays finite, g = weight_grad. Firings are
+ * in [0, 1], so with rounding monotone |g| <= a_l + a_r and
+ * |w + ew g| <= sum |w| + |ew| (a_l + a_r), each side rounded as the
+ * step rounds it: when that bound is finite so is every stepped weight,
+ * and the exact test (every weight_grad formed, as the step forms it) is
+ * needed only past it. A NaN weight makes the bound NaN, never finite. */
+static int weights_stay_finite(const struct it2fnn *net, const struct bwd *b,
+                               float ew)
+{
+    float sum = 0.0f;
+    int ok = 1;
+
+    for (size_t r = 0; r < IT2_RULES; r++)
+        sum += b->w[r] < 0.0f ? -b->w[r] : b->w[r];
+    if (finite(sum + (ew < 0.0f ? -ew : ew) * (b->a_l + b->a_r)))
+        return 1;
+    for (size_t p = 0; p < IT2_RULES; p++)
+        ok &= finite(b->w[b->order[p]] + ew * weight_grad(net, b, p));
+    return ok;
+}
+
 /* 1 if every parameter stays finite after the step of error e. Gradients
  * are recomputed rather than stored: a rule-sized array, or a copy of
  * every set, would not fit the stack budget. */
@@ -400,10 +430,8 @@ static int step_is_finite(const struct it2fnn *net, const float x[IT2_N_IN],
                           float e)
 {
     float ew = net->rates.w * e;
-    int ok = 1;
+    int ok = weights_stay_finite(net, b, ew);
 
-    for (size_t p = 0; p < IT2_RULES; p++)
-        ok &= finite(b->w[b->order[p]] + ew * weight_grad(net, b, p));
     for (size_t i = 0; i < IT2_N_IN; i++) {
         for (size_t j = 0; j < IT2_SETS; j++) {
             struct it2_set s;
