@@ -486,41 +486,35 @@ KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
     return err;
 }
 
-/* km_interval past its argument checks. */
+/* km_interval from the whole-box sums t, past the pass that formed them. */
 KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
                      const float *hi, const km_idx_t *order, size_t n,
-                     struct km_result *out)
+                     const struct km_sums *t, struct km_result *out)
 {
-    struct km_sums t;
     float yl, yr, tol, err_a, err_b, y0;
     size_t l, r;
     int err;
 
     /* A NaN or infinity anywhere reaches a sum (0 * inf is NaN); an
      * overflow in the walks reaches y, checked below. */
-    if (algo == KM_ALGO_EIASC) {
-        km_sum_lo(c, lo, hi, n, &t);
-    } else {
-        km_sum_all(c, lo, hi, n, &t);
-    }
-    if (!km_sums_finite(&t)) {
+    if (!km_sums_finite(t)) {
         return IT2_E_RANGE;
     }
-    if (!(t.sh > 0.0f)) {
+    if (!(t->sh > 0.0f)) {
         return IT2_E_NOFIRE;
     }
     /* Shared by both ends: the rounding bounds of the running sums (the
      * mirror's sums have the same magnitudes) and KM's start. */
     tol = KM_ERR_OPS_PER_RULE * (float)n * FLT_EPSILON;
-    err_a = tol * t.shac;
-    err_b = tol * t.sh;
-    y0 = algo == KM_ALGO_KM ? (t.slc + t.shc) / (t.sl + t.sh) : 0.0f;
-    err = km_end(algo, c, lo, hi, order, n, &t, err_a, err_b, y0, 0, &yl,
+    err_a = tol * t->shac;
+    err_b = tol * t->sh;
+    y0 = algo == KM_ALGO_KM ? (t->slc + t->shc) / (t->sl + t->sh) : 0.0f;
+    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0, &yl,
                  &l);
     if (err < 0) {
         return err;
     }
-    err = km_end(algo, c, lo, hi, order, n, &t, err_a, err_b, y0, 1, &yr,
+    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 1, &yr,
                  &r);
     if (err < 0) {
         return err;
@@ -541,15 +535,82 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
     return IT2_OK;
 }
 
+/* One branch for every argument check: | rather than ||. */
+KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_result *out)
+{
+    return (c == NULL) | (lo == NULL) | (hi == NULL) | (order == NULL) |
+           (out == NULL) | (n - 1u >= KM_MAX_RULES) |
+           ((unsigned)algo > (unsigned)KM_ALGO_EIASC);
+}
+
 int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out)
 {
-    /* One branch for every check: | rather than ||. */
-    if ((c == NULL) | (lo == NULL) | (hi == NULL) | (order == NULL) |
-        (out == NULL) | (n - 1u >= KM_MAX_RULES) |
-        ((unsigned)algo > (unsigned)KM_ALGO_EIASC)) {
+    struct km_sums t;
+
+    if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    return km_reduce(algo, c, lo, hi, order, n, out);
+    if (algo == KM_ALGO_EIASC) {
+        km_sum_lo(c, lo, hi, n, &t);
+    } else {
+        km_sum_all(c, lo, hi, n, &t);
+    }
+    return km_reduce(algo, c, lo, hi, order, n, &t, out);
+}
+
+/* km_sum_lo's sums of lo and hi, in its order and association. */
+void km_firing_sums(const float *lo, const float *hi, size_t n,
+                    struct km_firing *f)
+{
+    float sl0 = 0.0f, sh0 = 0.0f, sl1 = 0.0f, sh1 = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        sl0 += lo[i];
+        sh0 += hi[i];
+        sl1 += lo[i + 1];
+        sh1 += hi[i + 1];
+    }
+    if (i < n) {
+        sl0 += lo[i];
+        sh0 += hi[i];
+    }
+    f->sl = sl0 + sl1;
+    f->sh = sh0 + sh1;
+}
+
+/* EIASC's one pass over every rule with its output-independent sums taken
+ * from f: sum lo c alone, in km_sum_lo's order. The rest is km_interval's
+ * EIASC, so the same bits. */
+int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
+                      const float *hi, const km_idx_t *order, size_t n,
+                      const struct km_firing *f, struct km_result *out)
+{
+    struct km_sums t;
+    float slc0 = 0.0f, slc1 = 0.0f;
+    size_t i = 0;
+
+    if (algo != KM_ALGO_EIASC || f == NULL) {
+        return f == NULL ? IT2_E_INVAL : km_interval(algo, c, lo, hi, order, n, out);
+    }
+    if (km_args_bad(algo, c, lo, hi, order, n, out)) {
+        return IT2_E_INVAL;
+    }
+    for (; i + 1 < n; i += 2) {
+        slc0 += lo[i] * c[i];
+        slc1 += lo[i + 1] * c[i + 1];
+    }
+    if (i < n) {
+        slc0 += lo[i] * c[i];
+    }
+    t.slc = slc0 + slc1;
+    t.sl = f->sl;
+    t.sh = f->sh;
+    t.shc = 0.0f;
+    t.shac = 0.0f;
+    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, out);
 }

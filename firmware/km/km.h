@@ -64,4 +64,23 @@ int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out);
 
+/* The sums of the firings alone, which every output of one firing shares:
+ * EIASC's pass over all rules forms them beside sum lo c. */
+struct km_firing {
+    float sl; /* sum lo */
+    float sh; /* sum hi */
+};
+
+/* km_firing_sums of lo and hi, n rules, into *f, for km_interval_fired. */
+void km_firing_sums(const float *lo, const float *hi, size_t n,
+                    struct km_firing *f);
+
+/* km_interval, bit for bit (result and return code), given f =
+ * km_firing_sums(lo, hi, n): for EIASC its pass then forms sum lo c alone,
+ * so a network reducing several outputs of one firing sums the firings
+ * once. Other algorithms ignore f. IT2_E_INVAL also for f NULL. */
+int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
+                      const float *hi, const km_idx_t *order, size_t n,
+                      const struct km_firing *f, struct km_result *out);
+
 #endif /* KM_H */

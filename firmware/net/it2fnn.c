@@ -150,11 +150,18 @@ static int reduce(struct it2fnn *net, size_t k, struct km_result *res)
 int it2fnn_forward(struct it2fnn *net, const float x[IT2_N_IN],
                    float q[IT2_N_OUT])
 {
+    struct km_firing fired;
     int err = it2fnn_fire(net, x);
 
+    /* The outputs share the firing, so its sums are formed once. */
+    if (err == IT2_OK)
+        km_firing_sums(net->fire_lo, net->fire_hi, IT2_RULES, &fired);
     for (size_t k = 0; err == IT2_OK && k < IT2_N_OUT; k++) {
         struct km_result res;
-        err = reduce(net, k, &res);
+        km_sort(net->p.w[k], net->order[k], IT2_RULES);
+        err = km_interval_fired(net->km_algo, net->p.w[k], net->fire_lo,
+                                net->fire_hi, net->order[k], IT2_RULES,
+                                &fired, &res);
         /* Halves first: the mean of two finite floats stays finite (the
          * sum of two ends near FLT_MAX would not); the same bits else. */
         if (err == IT2_OK)
