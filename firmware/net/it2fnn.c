@@ -16,6 +16,16 @@ static int finite(float x)
     return x - x == 0.0f;
 }
 
+/* |x| by its sign bit (one instruction where the compiler knows it). */
+#if defined(__GNUC__)
+#define abs_of(x) __builtin_fabsf(x)
+#else
+static float abs_of(float x)
+{
+    return x < 0.0f ? -x : x;
+}
+#endif
+
 /* Kept out of line to bound the stack (see learn); inlined where the
  * caller's loop keeps the arguments in registers (grade_grads). */
 #if defined(__GNUC__)
@@ -183,11 +193,33 @@ struct bwd {
     size_t l, r;            /* switch points */
 };
 
+/* The sorted positions fall in three runs between the switch points, each
+ * taking one firing array at each end: before min(l, r) hi at y_l and lo
+ * at y_r, from max(l, r) on lo and hi; between them lo at both ends
+ * (l < r) or hi at both. A loop over the runs in order visits the rules
+ * as a loop over p does, without the two tests per rule. */
+struct run {
+    size_t p0, p1;          /* positions p0 .. p1 - 1 */
+    const float *f_l, *f_r; /* the firings y_l and y_r take there */
+};
+
+static void runs_of(const struct it2fnn *net, size_t l, size_t r,
+                    struct run run[3])
+{
+    size_t lo = l < r ? l : r, hi = l < r ? r : l;
+
+    run[0] = (struct run){ 0, lo, net->fire_hi, net->fire_lo };
+    run[1] = (struct run){ lo, hi, l < r ? net->fire_lo : net->fire_hi,
+                           l < r ? net->fire_lo : net->fire_hi };
+    run[2] = (struct run){ hi, IT2_RULES, net->fire_lo, net->fire_hi };
+}
+
 /* Fire at x, reduce output k and fill b. Returns as it2fnn_forward. */
 static int forward_one(struct it2fnn *net, const float x[IT2_N_IN],
                        size_t k, float *q, struct bwd *b)
 {
     struct km_result res;
+    struct run run[3];
     float s_l = 0.0f, s_r = 0.0f;
     int err = it2fnn_fire(net, x);
 
@@ -200,10 +232,13 @@ static int forward_one(struct it2fnn *net, const float x[IT2_N_IN],
     b->order = net->order[k];
     b->l = res.l;
     b->r = res.r;
-    for (size_t p = 0; p < IT2_RULES; p++) {
-        size_t rule = b->order[p];
-        s_l += p < b->l ? net->fire_hi[rule] : net->fire_lo[rule];
-        s_r += p < b->r ? net->fire_lo[rule] : net->fire_hi[rule];
+    runs_of(net, b->l, b->r, run);
+    for (const struct run *u = run; u < run + 3; u++) {
+        for (size_t p = u->p0; p < u->p1; p++) {
+            size_t rule = b->order[p];
+            s_l += u->f_l[rule];
+            s_r += u->f_r[rule];
+        }
     }
     /* KM answers with every upper firing > 0 somewhere, yet the firings
      * one end uses may all have underflowed: no gradient there. */
@@ -421,8 +456,8 @@ static int weights_stay_finite(const struct it2fnn *net, const struct bwd *b,
     int ok = 1;
 
     for (size_t r = 0; r < IT2_RULES; r++)
-        sum += b->w[r] < 0.0f ? -b->w[r] : b->w[r];
-    if (finite(sum + (ew < 0.0f ? -ew : ew) * (b->a_l + b->a_r)))
+        sum += abs_of(b->w[r]);
+    if (finite(sum + abs_of(ew) * (b->a_l + b->a_r)))
         return 1;
     for (size_t p = 0; p < IT2_RULES; p++)
         ok &= finite(b->w[b->order[p]] + ew * weight_grad(net, b, p));
@@ -457,10 +492,17 @@ static void apply_step(struct it2fnn *net, const float x[IT2_N_IN],
 {
     float ew = net->rates.w * e;
     float *w = net->p.w[b->k];
+    struct run run[3];
 
-    /* weight_grad reads only firings, never w: safe to write as we go. */
-    for (size_t p = 0; p < IT2_RULES; p++)
-        w[b->order[p]] += ew * weight_grad(net, b, p);
+    /* weight_grad by runs; it reads only firings, never w: safe to write
+     * as we go. */
+    runs_of(net, b->l, b->r, run);
+    for (const struct run *u = run; u < run + 3; u++) {
+        for (size_t p = u->p0; p < u->p1; p++) {
+            size_t rule = b->order[p];
+            w[rule] += ew * (u->f_l[rule] * b->a_l + u->f_r[rule] * b->a_r);
+        }
+    }
     for (size_t i = 0; i < IT2_N_IN; i++) {
         for (size_t j = 0; j < IT2_SETS; j++) {
             struct it2_set *s = &net->p.sets[i][j];
