@@ -313,14 +313,16 @@ static void grade_grads(const struct it2fnn *net, const struct bwd *b,
     for (size_t m = 0; m < N_GRADES; m++)
         gg->lo[m] = gg->hi[m] = 0.0f;
     for (size_t p = 0; p < IT2_RULES; p++) {
-        unsigned u = b->order[p];
+        /* The digits from three constant divisions (each a multiply). */
+        unsigned u = b->order[p], q1 = u / IT2_SETS, q2 = q1 / IT2_SETS,
+                 q3 = q2 / IT2_SETS;
         size_t m[IT2_N_IN];
         float g_lo, g_hi;
 
-        m[0] = u % IT2_SETS;
-        m[1] = IT2_SETS + (u / IT2_SETS) % IT2_SETS;
-        m[2] = 2 * IT2_SETS + (u / (IT2_SETS * IT2_SETS)) % IT2_SETS;
-        m[3] = 3 * IT2_SETS + u / (IT2_SETS * IT2_SETS * IT2_SETS);
+        m[0] = u - q1 * IT2_SETS;
+        m[1] = IT2_SETS + q1 - q2 * IT2_SETS;
+        m[2] = 2 * IT2_SETS + q2 - q3 * IT2_SETS;
+        m[3] = 3 * IT2_SETS + q3;
         firing_grad(b, p, &g_lo, &g_hi);
         if (g_lo != 0.0f)
             add_rule(net->grade_lo, gg->lo, m, g_lo);
