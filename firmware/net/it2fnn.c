@@ -203,15 +203,19 @@ struct run {
     const float *f_l, *f_r; /* the firings y_l and y_r take there */
 };
 
-static void runs_of(const struct it2fnn *net, size_t l, size_t r,
-                    struct run run[3])
+/* Run k (0, 1, 2) of switch points l and r; one at a time, so that it
+ * can stay in registers. */
+static struct run run_of(const struct it2fnn *net, size_t l, size_t r,
+                         size_t k)
 {
     size_t lo = l < r ? l : r, hi = l < r ? r : l;
+    const float *mid = l < r ? net->fire_lo : net->fire_hi;
 
-    run[0] = (struct run){ 0, lo, net->fire_hi, net->fire_lo };
-    run[1] = (struct run){ lo, hi, l < r ? net->fire_lo : net->fire_hi,
-                           l < r ? net->fire_lo : net->fire_hi };
-    run[2] = (struct run){ hi, IT2_RULES, net->fire_lo, net->fire_hi };
+    if (k == 0)
+        return (struct run){ 0, lo, net->fire_hi, net->fire_lo };
+    if (k == 1)
+        return (struct run){ lo, hi, mid, mid };
+    return (struct run){ hi, IT2_RULES, net->fire_lo, net->fire_hi };
 }
 
 /* Fire at x, reduce output k and fill b. Returns as it2fnn_forward. */
@@ -219,7 +223,6 @@ static int forward_one(struct it2fnn *net, const float x[IT2_N_IN],
                        size_t k, float *q, struct bwd *b)
 {
     struct km_result res;
-    struct run run[3];
     float s_l = 0.0f, s_r = 0.0f;
     int err = it2fnn_fire(net, x);
 
@@ -232,12 +235,12 @@ static int forward_one(struct it2fnn *net, const float x[IT2_N_IN],
     b->order = net->order[k];
     b->l = res.l;
     b->r = res.r;
-    runs_of(net, b->l, b->r, run);
-    for (const struct run *u = run; u < run + 3; u++) {
-        for (size_t p = u->p0; p < u->p1; p++) {
+    for (size_t n = 0; n < 3; n++) {
+        struct run u = run_of(net, b->l, b->r, n);
+        for (size_t p = u.p0; p < u.p1; p++) {
             size_t rule = b->order[p];
-            s_l += u->f_l[rule];
-            s_r += u->f_r[rule];
+            s_l += u.f_l[rule];
+            s_r += u.f_r[rule];
         }
     }
     /* KM answers with every upper firing > 0 somewhere, yet the firings
@@ -277,11 +280,21 @@ static void firing_grad(const struct bwd *b, size_t p, float *g_lo,
 }
 
 /* dQ/dmu of every lower and upper grade at the last firing, summed over
- * the rules that share each set (product rule through the firings). */
+ * the rules that share each set (product rule through the firings):
+ * grade m's at g[2m] (lower) and g[2m + 1] (upper). The rest is room for
+ * the stepped sets that replace them (stepped_sets), so that the update
+ * forms each once and no second buffer is on the stack. */
 struct grade_grads {
-    float lo[N_GRADES];
-    float hi[N_GRADES];
+    float g[3 * N_GRADES];
 };
+#define GG_LO(gg, m) ((gg)->g[2 * (m)])
+#define GG_HI(gg, m) ((gg)->g[2 * (m) + 1])
+
+static void grade_grads_zero(struct grade_grads *gg)
+{
+    for (size_t m = 0; m < 2 * N_GRADES; m++)
+        gg->g[m] = 0.0f;
+}
 
 #if IT2_RULE_BASE == IT2_RULES_GRID && IT2_N_IN == 4
 /* The grid with four inputs, written out (the hot loop of the update):
@@ -296,10 +309,10 @@ IT2_INLINE void add_rule(const float *mu, float *acc, const size_t m[IT2_N_IN],
     float m0 = mu[m[0]], m1 = mu[m[1]], m2 = mu[m[2]], m3 = mu[m[3]];
     float p01 = m0 * m1, p32 = m3 * m2;
 
-    acc[m[0]] += g * (p32 * m1);
-    acc[m[1]] += g * (m0 * p32);
-    acc[m[2]] += g * (p01 * m3);
-    acc[m[3]] += g * (p01 * m2);
+    acc[2 * m[0]] += g * (p32 * m1);
+    acc[2 * m[1]] += g * (m0 * p32);
+    acc[2 * m[2]] += g * (p01 * m3);
+    acc[2 * m[3]] += g * (p01 * m2);
 }
 
 /* Rules are visited in sorted order, as every accumulator's sum must be
@@ -310,8 +323,7 @@ IT2_INLINE void add_rule(const float *mu, float *acc, const size_t m[IT2_N_IN],
 static void grade_grads(const struct it2fnn *net, const struct bwd *b,
                         struct grade_grads *gg)
 {
-    for (size_t m = 0; m < N_GRADES; m++)
-        gg->lo[m] = gg->hi[m] = 0.0f;
+    grade_grads_zero(gg);
     for (size_t p = 0; p < IT2_RULES; p++) {
         /* The digits from three constant divisions (each a multiply). */
         unsigned u = b->order[p], q1 = u / IT2_SETS, q2 = q1 / IT2_SETS,
@@ -325,17 +337,16 @@ static void grade_grads(const struct it2fnn *net, const struct bwd *b,
         m[3] = 3 * IT2_SETS + q3;
         firing_grad(b, p, &g_lo, &g_hi);
         if (g_lo != 0.0f)
-            add_rule(net->grade_lo, gg->lo, m, g_lo);
+            add_rule(net->grade_lo, &GG_LO(gg, 0), m, g_lo);
         if (g_hi != 0.0f)
-            add_rule(net->grade_hi, gg->hi, m, g_hi);
+            add_rule(net->grade_hi, &GG_HI(gg, 0), m, g_hi);
     }
 }
 #else
 static void grade_grads(const struct it2fnn *net, const struct bwd *b,
                         struct grade_grads *gg)
 {
-    for (size_t m = 0; m < N_GRADES; m++)
-        gg->lo[m] = gg->hi[m] = 0.0f;
+    grade_grads_zero(gg);
     for (size_t p = 0; p < IT2_RULES; p++) {
         size_t sets[IT2_N_IN];
         float o_lo[IT2_N_IN], o_hi[IT2_N_IN], g_lo, g_hi;
@@ -345,8 +356,8 @@ static void grade_grads(const struct it2fnn *net, const struct bwd *b,
         it2_rules_others(net->grade_lo, IT2_SETS, sets, o_lo);
         it2_rules_others(net->grade_hi, IT2_SETS, sets, o_hi);
         for (size_t i = 0; i < IT2_N_IN; i++) {
-            gg->lo[i * IT2_SETS + sets[i]] += g_lo * o_lo[i];
-            gg->hi[i * IT2_SETS + sets[i]] += g_hi * o_hi[i];
+            GG_LO(gg, i * IT2_SETS + sets[i]) += g_lo * o_lo[i];
+            GG_HI(gg, i * IT2_SETS + sets[i]) += g_hi * o_hi[i];
         }
     }
 }
@@ -392,15 +403,14 @@ static void grade_deriv(const struct it2_set *s, float x, float g_lo,
     d->lo.sigma = ds;
 }
 
-/* dQ/d(m1, m2, sigma) of set j of input i: its grade gradients through
- * the membership branch that x selects. */
+/* dQ/d(m1, m2, sigma) of set j of input i: its grade gradients a_lo,
+ * a_hi through the membership branch that x selects. */
 static void set_grad(const struct it2fnn *net, const float x[IT2_N_IN],
-                     const struct grade_grads *gg, size_t i, size_t j,
+                     float a_lo, float a_hi, size_t i, size_t j,
                      struct it2_set *g)
 {
     struct it2_grade_deriv d;
     size_t m = i * IT2_SETS + j;
-    float a_lo = gg->lo[m], a_hi = gg->hi[m];
 
     grade_deriv(&net->p.sets[i][j], x[i], net->grade_lo[m], net->grade_hi[m],
                 &d);
@@ -426,23 +436,28 @@ int it2fnn_gradient(struct it2fnn *net, const float x[IT2_N_IN], unsigned k,
     grade_grads(net, &b, &gg);
     for (size_t i = 0; i < IT2_N_IN; i++)
         for (size_t j = 0; j < IT2_SETS; j++)
-            set_grad(net, x, &gg, i, j, &g->sets[i][j]);
+            set_grad(net, x, GG_LO(&gg, i * IT2_SETS + j),
+                     GG_HI(&gg, i * IT2_SETS + j), i, j, &g->sets[i][j]);
     return IT2_OK;
 }
 
-/* Set j of input i after the step of error e, unconstrained, into *out
- * (which may be that set itself). */
-static void stepped_set(const struct it2fnn *net, const float x[IT2_N_IN],
-                        const struct grade_grads *gg, float e, size_t i,
-                        size_t j, struct it2_set *out)
+/* Every set after the step of error e, unconstrained, over the grade
+ * gradients in gg: set m's m1, m2, sigma at g[3m], g[3m + 1], g[3m + 2].
+ * From the last set down, each float a set overwrites holds a gradient of
+ * a set already stepped or its own (read first): floor(3m / 2) >= m. */
+static void stepped_sets(const struct it2fnn *net, const float x[IT2_N_IN],
+                         struct grade_grads *gg, float e)
 {
-    const struct it2_set *s = &net->p.sets[i][j];
-    struct it2_set g;
+    for (size_t m = N_GRADES; m-- > 0;) {
+        const struct it2_set *s = &net->p.sets[m / IT2_SETS][m % IT2_SETS];
+        struct it2_set g;
 
-    set_grad(net, x, gg, i, j, &g);
-    out->m1 = s->m1 + net->rates.centre * e * g.m1;
-    out->m2 = s->m2 + net->rates.centre * e * g.m2;
-    out->sigma = s->sigma + net->rates.sigma * e * g.sigma;
+        set_grad(net, x, GG_LO(gg, m), GG_HI(gg, m), m / IT2_SETS,
+                 m % IT2_SETS, &g);
+        gg->g[3 * m] = s->m1 + net->rates.centre * e * g.m1;
+        gg->g[3 * m + 1] = s->m2 + net->rates.centre * e * g.m2;
+        gg->g[3 * m + 2] = s->sigma + net->rates.sigma * e * g.sigma;
+    }
 }
 
 /* 1 if every weight w + ew g stays finite, g = weight_grad. Firings are
@@ -466,51 +481,41 @@ static int weights_stay_finite(const struct it2fnn *net, const struct bwd *b,
     return ok;
 }
 
-/* 1 if every parameter stays finite after the step of error e. Gradients
- * are recomputed rather than stored: a rule-sized array, or a copy of
- * every set, would not fit the stack budget. */
-static int step_is_finite(const struct it2fnn *net, const float x[IT2_N_IN],
-                          const struct bwd *b, const struct grade_grads *gg,
-                          float e)
+/* 1 if every parameter stays finite after the step of error e, the
+ * stepped sets in gg. Weight gradients are recomputed rather than stored:
+ * a rule-sized array would not fit the stack budget. */
+static int step_is_finite(const struct it2fnn *net, const struct bwd *b,
+                          const struct grade_grads *gg, float e)
 {
-    float ew = net->rates.w * e;
-    int ok = weights_stay_finite(net, b, ew);
+    int ok = weights_stay_finite(net, b, net->rates.w * e);
 
-    for (size_t i = 0; i < IT2_N_IN; i++) {
-        for (size_t j = 0; j < IT2_SETS; j++) {
-            struct it2_set s;
-            stepped_set(net, x, gg, e, i, j, &s);
-            ok &= finite(s.m1) & finite(s.m2) & finite(s.sigma);
-        }
-    }
+    for (size_t m = 0; m < 3 * N_GRADES; m++)
+        ok &= finite(gg->g[m]);
     return ok;
 }
 
-/* The step itself. A set's gradient reads only its own old values and
- * the grade gradients of the firing, so each set is stepped in place. */
-static void apply_step(struct it2fnn *net, const float x[IT2_N_IN],
-                       const struct bwd *b, const struct grade_grads *gg,
-                       float e)
+/* The step itself, the stepped sets in gg. */
+static void apply_step(struct it2fnn *net, const struct bwd *b,
+                       const struct grade_grads *gg, float e)
 {
     float ew = net->rates.w * e;
     float *w = net->p.w[b->k];
-    struct run run[3];
 
     /* weight_grad by runs; it reads only firings, never w: safe to write
      * as we go. */
-    runs_of(net, b->l, b->r, run);
-    for (const struct run *u = run; u < run + 3; u++) {
-        for (size_t p = u->p0; p < u->p1; p++) {
+    for (size_t n = 0; n < 3; n++) {
+        struct run u = run_of(net, b->l, b->r, n);
+        for (size_t p = u.p0; p < u.p1; p++) {
             size_t rule = b->order[p];
-            w[rule] += ew * (u->f_l[rule] * b->a_l + u->f_r[rule] * b->a_r);
+            w[rule] += ew * (u.f_l[rule] * b->a_l + u.f_r[rule] * b->a_r);
         }
     }
-    for (size_t i = 0; i < IT2_N_IN; i++) {
-        for (size_t j = 0; j < IT2_SETS; j++) {
-            struct it2_set *s = &net->p.sets[i][j];
-            stepped_set(net, x, gg, e, i, j, s);
-            it2_set_constrain(s, net->rates.sigma_min);
-        }
+    for (size_t m = 0; m < N_GRADES; m++) {
+        struct it2_set *s = &net->p.sets[m / IT2_SETS][m % IT2_SETS];
+        s->m1 = gg->g[3 * m];
+        s->m2 = gg->g[3 * m + 1];
+        s->sigma = gg->g[3 * m + 2];
+        it2_set_constrain(s, net->rates.sigma_min);
     }
 }
 
@@ -530,9 +535,10 @@ static IT2_NOINLINE int learn(struct it2fnn *net, const float x[IT2_N_IN],
     struct grade_grads gg;
 
     grade_grads(net, b, &gg);
-    if (!step_is_finite(net, x, b, &gg, e))
+    stepped_sets(net, x, &gg, e);
+    if (!step_is_finite(net, b, &gg, e))
         return 0;
-    apply_step(net, x, b, &gg, e);
+    apply_step(net, b, &gg, e);
     return 1;
 }
 
