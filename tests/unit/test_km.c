@@ -456,6 +456,52 @@ static void rejects_an_unknown_algorithm(void **state)
                      IT2_E_INVAL);
 }
 
+/* km_interval_fired with the firing sums of km_firing_sums is km_interval
+ * bit for bit: return code, both ends' bit patterns, both switch points;
+ * on every kind of random case and on the error cases (NaN, no firing). */
+static void fired_is_km_interval_bit_for_bit(void **state)
+{
+    struct km_brute_rng g;
+    enum km_algo algo = km_algo_of(state);
+
+    km_brute_seed(&g, 23);
+    for (int t = 0; t < KM_RANDOM_CASES + 2; t++) {
+        struct km_firing f;
+        struct km_result a, b;
+        int ea, eb;
+
+        memset(&a, 0, sizeof a);
+        memset(&b, 0, sizeof b);
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        if (t == KM_RANDOM_CASES) {
+            km_case.lo[0] = NAN;
+        } else if (t == KM_RANDOM_CASES + 1) {
+            for (size_t i = 0; i < km_case.n; i++) {
+                km_case.lo[i] = km_case.hi[i] = 0.0f;
+            }
+        }
+        km_firing_sums(km_case.lo, km_case.hi, km_case.n, &f);
+        ea = km_interval(algo, km_case.c, km_case.lo, km_case.hi,
+                         km_case.order, km_case.n, &a);
+        eb = km_interval_fired(algo, km_case.c, km_case.lo, km_case.hi,
+                               km_case.order, km_case.n, &f, &b);
+        assert_int_equal(ea, eb);
+        assert_memory_equal(&a, &b, sizeof a);
+    }
+}
+
+static void fired_rejects_missing_sums(void **state)
+{
+    struct km_result r;
+
+    km_brute_random_case(&(struct km_brute_rng){ 19 }, 4, KM_BRUTE_MIXED,
+                         &km_case);
+    assert_int_equal(km_interval_fired(km_algo_of(state), km_case.c,
+                                       km_case.lo, km_case.hi, km_case.order,
+                                       4, NULL, &r),
+                     IT2_E_INVAL);
+}
+
 #define KM_TEST_ONE(prefix, i, fn) \
     { prefix #fn, fn, NULL, NULL, (void *)&km_algos[i] }
 #define KM_TEST(fn)                                                   \
@@ -485,6 +531,8 @@ int main(void)
         KM_TEST(leaves_the_result_untouched_on_error),
         KM_TEST(reports_range_when_the_sums_overflow),
         KM_TEST(reports_range_for_a_nan_input),
+        KM_TEST(fired_is_km_interval_bit_for_bit),
+        KM_TEST(fired_rejects_missing_sums),
         cmocka_unit_test(rejects_an_unknown_algorithm),
     };
 
