@@ -219,6 +219,13 @@ size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructi
 	  -kernel $(MCU_TESTS)/bench.elf > $(MCU)/bench.txt
 	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt
 
+# The same bench once more with QEMU's execution log: instructions per
+# step by function, training and greedy (docs/performance.md).
+.PHONY: mcu-profile
+mcu-profile: mcu-deps ## instructions per MCU control step by function (QEMU execution log; a few minutes)
+	@$(MAKE) --no-print-directory $(MCU_TESTS)/bench.elf >/dev/null
+	@tools/mcu-profile --elf $(MCU_TESTS)/bench.elf --qemu "$(MCU_QEMU_TEST)"
+
 # ---- processor in the loop: the firmware in QEMU against the simulator ----
 
 # MAP, SEED, EPISODES, NOISE as for `make run`, but 3 episodes unless given.
