@@ -73,6 +73,16 @@ static double b_eiasc(size_t l, size_t r, size_t n)
            b_eiasc_end(n - r, n) + 2.0;
 }
 
+/* km_interval_fired (EIASC), one output of a forward pass: sum lo c alone
+ * (1 mul + 1 add per rule, 1 to combine), both ends, q; the firing sums
+ * km_firing_sums forms once per pass (2 add per rule, 2 to combine) are
+ * counted by the caller. */
+static double b_eiasc_fired(size_t l, size_t r, size_t n)
+{
+    return 2.0 * (double)n + 1.0 + b_eiasc_end(l, n) +
+           b_eiasc_end(n - r, n) + 2.0;
+}
+
 /* Sets whose core [m1, m2] does not hold x: their upper grade is a
  * Gaussian (the lower grade always is). */
 static double b_it2_outside(const struct it2fnn *net, const float *x)
@@ -137,11 +147,12 @@ static double b_it2_step_flops(const struct it2fnn *net, const float *x,
      * itself comes from the firing */
     double gd = 5.0;
 
-    /* forward at x: fire, then sort (no flops) and reduce each output */
+    /* forward at x: fire, the firing sums, then sort (no flops) and
+     * reduce each output */
     b_it2_switch(net, x, l, r);
-    f += b_it2_fire(b_it2_outside(net, x));
+    f += b_it2_fire(b_it2_outside(net, x)) + 2.0 * n + 2.0;
     for (size_t k = 0; k < IT2_N_OUT; k++) {
-        f += b_eiasc(l[k], r[k], IT2_RULES);
+        f += b_eiasc_fired(l[k], r[k], IT2_RULES);
     }
     /* update at xp: forward_one (fire, one reduction, the two firing sums,
      * two reciprocals), e = target - q */
@@ -149,16 +160,20 @@ static double b_it2_step_flops(const struct it2fnn *net, const float *x,
     out = b_it2_outside(net, xp);
     f += b_it2_fire(out) + b_eiasc(l[a], r[a], IT2_RULES) + 2.0 * n + 2.0 +
          1.0;
-    /* grade_grads, per rule: firing_grad (6), the other grades' products
-     * for the lower and the upper firing (6 each), 8 accumulations
+    /* grade_grads, per rule: firing_grad (6); per firing gradient that is
+     * not zero (the upper one is between the switch points, the lower one
+     * between r and l) the other grades' products (6) and 4 accumulations
      * (mul + add) */
-    f += 34.0 * n;
-    /* step_is_finite and apply_step, each: ew (1), per rule weight_grad and
-     * w + ew g (5), per set the grade derivatives (midpoint 2, the lower
-     * grade's, the upper grade's outside the core), set_grad (9), the
-     * stepped set (9) */
-    f += 2.0 * (1.0 + 5.0 * n +
-                (double)(IT2_N_IN * IT2_SETS) * (2.0 + gd + 18.0) + gd * out);
+    f += 6.0 * n +
+         14.0 * (2.0 * n - (double)(l[a] > r[a] ? l[a] - r[a] : r[a] - l[a]));
+    /* stepped_sets, once: per set the grade derivatives (midpoint 2, the
+     * lower grade's, the upper grade's outside the core), set_grad (9),
+     * the stepped set (9) */
+    f += (double)(IT2_N_IN * IT2_SETS) * (2.0 + gd + 18.0) + gd * out;
+    /* step_is_finite: ew (1), the weights' bound (sum |w|, n adds; a_l +
+     * a_r, times |ew|, plus: 3); apply_step: ew (1), per rule weight_grad
+     * and w + ew g (5) */
+    f += 1.0 + n + 3.0 + 1.0 + 5.0 * n;
     return f;
 }
 
