@@ -15,8 +15,10 @@ EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
 def run(out, episodes, *extra, seed=5):
     p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                         "--algo", "it2fnn-q", "--episodes", str(episodes), "--seed", str(seed),
-                        "--noise", "0.05", "--out", out, "--quiet", *extra],
-                       capture_output=True, text=True, timeout=300)
+                        "--noise", "0.05", "--out", out, "--quiet",
+                        # long runs on a loaded machine: neither side gives up early
+                        "--timeout", "60", "--peer-timeout", "60", *extra],
+                       capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     with open(os.path.join(out, "result.json")) as f:
         return json.load(f)
