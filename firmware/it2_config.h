@@ -146,6 +146,9 @@
 #define IT2_DETOUR_PROGRESS_M 0.1f
 #define IT2_DETOUR_FOLLOW_M 0.7f
 #define IT2_DETOUR_HIT_M 0.3f
+/* A gap the detour layer takes must leave this clearance each side of the
+ * robot: the shield's margin, so the shield lets it through. */
+#define IT2_DETOUR_GAP_CLEAR_M 0.1f
 
 /* Safety shield (firmware/nav/it2_shield.h; ours): the clearance, metres,
  * the next move must keep from every obstacle point the beams see; 0: off.

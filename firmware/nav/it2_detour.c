@@ -1,5 +1,7 @@
 #include "nav/it2_detour.h"
 
+#include "common/it2_math.h"
+
 /* Indices into IT2_ACTION_DEG {+30, +15, 0, -15, -30}: turn towards the
  * side s = +1 (left) by TURN(s, 2) (30 deg) or TURN(s, 1) (15 deg). */
 #define IT2_ACT_STRAIGHT 2u
@@ -10,6 +12,14 @@
  * the robot goes straight on until it meets a boundary again. */
 #define IT2_DETOUR_BAND_M 0.1f
 #define IT2_DETOUR_CORNER_STEPS 6u
+#define IT2_DETOUR_PI 3.14159265f
+#define IT2_DETOUR_DEG_TO_RAD 0.0174532925f
+/* Half the width the robot needs through a gap, from its centre; the free
+ * space a gap must show beyond its edges is the whole width. */
+#define IT2_DETOUR_KEEP_M ((float)HAL_ROBOT_RADIUS_M + IT2_DETOUR_GAP_CLEAR_M)
+
+
+static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
 
 void it2_detour_cfg_default(struct it2_detour_cfg *cfg)
 {
@@ -21,7 +31,19 @@ void it2_detour_cfg_default(struct it2_detour_cfg *cfg)
 
 void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg)
 {
+    const float step = (float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1);
     dt->cfg = *cfg;
+    for (unsigned i = 0; i < HAL_BEAMS; i++) {
+        float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
+        it2_sincosf(a, &dt->beam_sin[i], &dt->beam_cos[i]);
+        if (i + 1u < HAL_BEAMS) {
+            it2_sincosf(a + 0.5f * step, &dt->mid_sin[i], &dt->mid_cos[i]);
+        }
+    }
+    for (unsigned a = 0; a < IT2_N_OUT; a++) {
+        it2_sincosf(it2_detour_action_deg[a] * IT2_DETOUR_DEG_TO_RAD,
+                    &dt->act_sin[a], &dt->act_cos[a]);
+    }
     it2_detour_reset(dt, 0.0f);
 }
 
@@ -32,6 +54,7 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal)
     dt->stalled = 0;
     dt->lost = IT2_DETOUR_CORNER_STEPS; /* no boundary met yet: search, no corner */
     dt->side = 0;
+    dt->through = 0;
 }
 
 /* Keep the nearer boundary on its side; on a tie turn the way the goal
@@ -44,10 +67,7 @@ static int8_t it2_detour_side(const float x[IT2_N_IN])
     return x[3] >= 0.0f ? -1 : 1;
 }
 
-/* Start following after a stall or a near hit, stop once closer to the
- * goal than where the boundary was met. */
-static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
-                            float d_goal, float d_min)
+static void it2_detour_progress(struct it2_detour *dt, float d_goal)
 {
     if (d_goal < dt->d_best - dt->cfg.progress_m) {
         dt->d_best = d_goal;
@@ -55,6 +75,13 @@ static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
     } else if (dt->stalled < UINT16_MAX) {
         dt->stalled++;
     }
+}
+
+/* Start following after a stall or a near hit, stop once closer to the
+ * goal than where the boundary was met. */
+static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
+                            float d_goal, float d_min)
+{
     if (dt->side == 0 && (dt->stalled >= dt->cfg.stall_steps || d_min < dt->cfg.hit_m)) {
         dt->side = it2_detour_side(x);
         dt->d_hit = d_goal;
@@ -91,11 +118,173 @@ static unsigned it2_detour_follow(struct it2_detour *dt, float near_m,
     return near_m < f - IT2_DETOUR_BAND_M ? IT2_TURN(away, 1u) : IT2_ACT_STRAIGHT;
 }
 
-int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],
-                    float range_max, float d_goal, float d_min, unsigned *action)
+/* Every beam strictly between a and b ends at least depth_m beyond the
+ * line from e along w (n: w turned a quarter away from the robot). */
+static int it2_detour_deep(const struct it2_detour *dt, const float r[HAL_BEAMS],
+                           unsigned a, unsigned b, const float e[2],
+                           const float n[2], float depth_m)
+{
+    float need2 = depth_m * depth_m * (n[0] * n[0] + n[1] * n[1]);
+    for (unsigned i = a + 1u; i < b; i++) {
+        float dx = r[i] * dt->beam_cos[i] - e[0], dy = r[i] * dt->beam_sin[i] - e[1];
+        float beyond = dx * n[0] + dy * n[1];
+        if (!(beyond > 0.0f && beyond * beyond >= need2)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Squared distance from the goal (gx, gy) to the nearest free point a
+ * beam between a and b saw beyond the line from e along w (the points
+ * TangentBug reaches for). */
+static float it2_detour_reach2(const struct it2_detour *dt, const float r[HAL_BEAMS],
+                               unsigned a, unsigned b, const float e[2],
+                               float wx, float wy, float gx, float gy)
+{
+    float best = 3.4e38f, ew = e[0] * wy - e[1] * wx;
+    for (unsigned i = a + 1u; i < b; i++) {
+        float c = dt->beam_cos[i], s = dt->beam_sin[i];
+        float uw = c * wy - s * wx;
+        float t0 = uw != 0.0f ? ew / uw : 0.0f; /* where the beam crosses the line */
+        float t = gx * c + gy * s;
+        t = t < t0 ? t0 : t;
+        t = t > r[i] ? r[i] : t;
+        float dx = gx - t * c, dy = gy - t * s, d2 = dx * dx + dy * dy;
+        best = d2 < best ? d2 : best;
+    }
+    return best;
+}
+
+/* The gap bounded by beams a and b, if passable: its aim point and how
+ * near the goal one sees through it. Each edge is put halfway to the next
+ * beam inside, where it lies on average. */
+static int it2_detour_pair(const struct it2_detour *dt, const float r[HAL_BEAMS],
+                           unsigned a, unsigned b, float keep_m, float gx, float gy,
+                           float *reach2, float aim[2])
+{
+    float e[2] = { r[a] * dt->mid_cos[a], r[a] * dt->mid_sin[a] };
+    float wx = r[b] * dt->mid_cos[b - 1u] - e[0], wy = r[b] * dt->mid_sin[b - 1u] - e[1];
+    /* a quarter turn clockwise: away from the robot, which sees a to b
+     * counter-clockwise */
+    float n[2] = { wy, -wx };
+    if (wx * wx + wy * wy < 4.0f * keep_m * keep_m ||
+        !it2_detour_deep(dt, r, a, b, e, n, 2.0f * keep_m)) {
+        return 0;
+    }
+    *reach2 = it2_detour_reach2(dt, r, a, b, e, wx, wy, gx, gy);
+    aim[0] = e[0] + 0.5f * wx + 0.5f * n[0];
+    aim[1] = e[1] + 0.5f * wy + 0.5f * n[1];
+    return 1;
+}
+
+int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                   float range_max, float keep_m, float gx, float gy,
+                   float reach_m, struct it2_gap *gap)
+{
+    float r[HAL_BEAMS], best = reach_m * reach_m, aim[2], d2;
+    int found = 0;
+    for (unsigned i = 0; i < HAL_BEAMS; i++) {
+        r[i] = ranges[i] < range_max ? ranges[i] : range_max;
+    }
+    for (unsigned a = 0; a + 2u < HAL_BEAMS; a++) {
+        for (unsigned b = a + 2u; b < HAL_BEAMS; b++) {
+            if (!(r[a] < range_max && r[b] < range_max) ||
+                !it2_detour_pair(dt, r, a, b, keep_m, gx, gy, &d2, aim)) {
+                continue;
+            }
+            if (d2 < best) {
+                best = d2;
+                gap->aim_x = aim[0];
+                gap->aim_y = aim[1];
+                found = 1;
+            }
+        }
+    }
+    return found;
+}
+
+/* The goal in the robot frame from its distance and bearing / pi. */
+static void it2_detour_goal(float d_goal, float bearing, float *gx, float *gy)
+{
+    float b = bearing * IT2_DETOUR_PI, flip = 1.0f, s, c;
+    if (b > 0.5f * IT2_DETOUR_PI) {
+        b -= IT2_DETOUR_PI;
+        flip = -1.0f;
+    } else if (b < -0.5f * IT2_DETOUR_PI) {
+        b += IT2_DETOUR_PI;
+        flip = -1.0f;
+    }
+    it2_sincosf(b, &s, &c);
+    *gx = flip * d_goal * c;
+    *gy = flip * d_goal * s;
+}
+
+/* The goal lies within the fan and the beam nearest it ends short of the
+ * goal, within the range where the follower counts a boundary in reach. */
+static int it2_detour_blocked(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                              float bearing, float d_goal)
+{
+    if (bearing < -0.5f || bearing > 0.5f) {
+        return 0;
+    }
+    unsigned i = (unsigned)((bearing + 0.5f) * (float)(HAL_BEAMS - 1) + 0.5f);
+    float reach = 2.0f * dt->cfg.follow_m;
+    return ranges[i] < (d_goal < reach ? d_goal : reach);
+}
+
+/* The action heading most nearly at (x, y). */
+static unsigned it2_detour_aim(const struct it2_detour *dt, float x, float y)
+{
+    unsigned best = IT2_ACT_STRAIGHT;
+    float best_dot = dt->act_cos[best] * x + dt->act_sin[best] * y;
+    for (unsigned a = 0; a < IT2_N_OUT; a++) {
+        float dot = dt->act_cos[a] * x + dt->act_sin[a] * y;
+        if (dot > best_dot) {
+            best_dot = dot;
+            best = a;
+        }
+    }
+    return best;
+}
+
+/* A passable gap through which a point nearer the goal than the best so
+ * far is seen, while a detour is under way or the goal is blocked: steer
+ * for it (1, *action set). */
+static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                               float bearing, float range_max, float d_goal,
+                               unsigned *action)
+{
+    struct it2_gap gap;
+    float gx, gy, reach = dt->d_best - dt->cfg.progress_m;
+    if (!(reach > 0.0f) ||
+        !(dt->side != 0 || it2_detour_blocked(dt, ranges, bearing, d_goal))) {
+        return 0;
+    }
+    it2_detour_goal(d_goal, bearing, &gx, &gy);
+    if (!it2_detour_gap(dt, ranges, range_max, IT2_DETOUR_KEEP_M, gx, gy, reach, &gap)) {
+        return 0;
+    }
+    *action = it2_detour_aim(dt, gap.aim_x, gap.aim_y);
+    return 1;
+}
+
+int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                    const float x[IT2_N_IN], float range_max, float d_goal,
+                    float d_min, unsigned *action)
 {
     if (dt->cfg.stall_steps == 0u) {
         return 0;
+    }
+    it2_detour_progress(dt, d_goal);
+    if (it2_detour_gap_step(dt, ranges, x[3], range_max, d_goal, action)) {
+        dt->through = dt->side != 0;
+        return 1;
+    }
+    if (dt->through) {
+        /* through the gap, out of sight of it: the detour is over */
+        dt->through = 0;
+        dt->side = 0;
     }
     it2_detour_mode(dt, x, d_goal, d_min);
     if (dt->side == 0) {

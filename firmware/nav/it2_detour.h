@@ -11,8 +11,11 @@
  * than where it met the boundary (Bug's leave rule); then the policy acts
  * again. It also takes over when the robot comes within hit_m of an
  * obstacle (Bug's hit point), which a policy creeping along a boundary
- * towards the goal never counts as a stall. Needs no map and no pose: the
- * sectors, goal distance and bearing. */
+ * towards the goal never counts as a stall. While it follows, a gap the
+ * beams show passable (wider than the robot's diameter plus
+ * IT2_DETOUR_GAP_CLEAR_M each side) whose far side lies nearer the goal
+ * is taken: the layer steers through it, then hands back to the policy.
+ * Needs no map and no pose: the beams, goal distance and bearing. */
 #ifndef IT2_DETOUR_H
 #define IT2_DETOUR_H
 
@@ -37,6 +40,20 @@ struct it2_detour {
     uint16_t stalled;     /* steps since d_best last improved */
     uint8_t lost;         /* steps since the boundary was last in reach */
     int8_t side;          /* 0: the policy acts; +1 boundary kept on the left, -1 right */
+    uint8_t through;      /* 1: steering for a gap */
+    float beam_cos[HAL_BEAMS];  /* beam directions in the robot frame, */
+    float beam_sin[HAL_BEAMS];  /* x forward, y left                   */
+    float mid_cos[HAL_BEAMS - 1]; /* halfway between beams i and i + 1 */
+    float mid_sin[HAL_BEAMS - 1];
+    float act_cos[IT2_N_OUT];   /* heading change of each action */
+    float act_sin[IT2_N_OUT];
+};
+
+/* A gap between two obstacle points the beams saw, in the robot frame
+ * (metres, x forward, y left): aim_x, aim_y lie beyond its middle. */
+struct it2_gap {
+    float aim_x;
+    float aim_y;
 };
 
 /* Configure and start an episode at goal distance 0. */
@@ -45,14 +62,28 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
 /* A new episode starts at goal distance d_goal: the policy acts. */
 void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
-/* One step with the network state x (sectors / D, bearing / pi, see
- * it2_state.h), the sensor range D, the goal distance and the smallest
- * range d_min (it2_scan_min), all metres: update the mode; the boundary followed is on the side whose
- * sector is nearer (on a tie, the side away from the goal); while following a boundary write the action
- * index (0..IT2_N_OUT-1, the order of IT2_ACTION_DEG) and return 1, else
- * return 0 and leave *action alone. Always 0 when the layer is off. */
-int it2_detour_step(struct it2_detour *dt, const float x[IT2_N_IN],
-                    float range_max, float d_goal, float d_min,
-                    unsigned *action);
+/* The passable gap in ranges (the frame's beams, metres from the centre,
+ * capped at range_max) whose aim point is nearest the goal (at gx, gy in
+ * the robot frame), if that is nearer than reach_m: 1 and *gap, else 0.
+ * A gap: beams a and b (b >= a + 2) saw obstacle points, every beam
+ * between them reaches keep_m beyond both, and the two points, each put
+ * on the inner neighbour of its beam (the edge may lie anywhere between
+ * two beams), are at least 2 keep_m apart; its aim point lies beyond the
+ * middle of the two by half their distance. */
+int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                   float range_max, float keep_m, float gx, float gy,
+                   float reach_m, struct it2_gap *gap);
+
+/* One step with the frame's beams (metres from the centre), the network
+ * state x (sectors / D, bearing / pi, see it2_state.h), the sensor range
+ * D, the goal distance and the smallest range d_min (it2_scan_min), all
+ * metres: update the mode; the boundary followed is on the side whose
+ * sector is nearer (on a tie, the side away from the goal); while
+ * following a boundary or steering through a gap write the action index
+ * (0..IT2_N_OUT-1, the order of IT2_ACTION_DEG) and return 1, else return
+ * 0 and leave *action alone. Always 0 when the layer is off. */
+int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                    const float x[IT2_N_IN], float range_max, float d_goal,
+                    float d_min, unsigned *action);
 
 #endif /* IT2_DETOUR_H */
