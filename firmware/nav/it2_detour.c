@@ -36,9 +36,6 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg)
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
         float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
         it2_sincosf(a, &dt->beam_sin[i], &dt->beam_cos[i]);
-        if (i + 1u < HAL_BEAMS) {
-            it2_sincosf(a + 0.5f * step, &dt->mid_sin[i], &dt->mid_cos[i]);
-        }
     }
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
         it2_sincosf(it2_detour_action_deg[a] * IT2_DETOUR_DEG_TO_RAD,
@@ -118,17 +115,13 @@ static unsigned it2_detour_follow(struct it2_detour *dt, float near_m,
     return near_m < f - IT2_DETOUR_BAND_M ? IT2_TURN(away, 1u) : IT2_ACT_STRAIGHT;
 }
 
-/* Every beam strictly between a and b ends at least depth_m beyond the
- * line from e along w (n: w turned a quarter away from the robot). */
-static int it2_detour_deep(const struct it2_detour *dt, const float r[HAL_BEAMS],
-                           unsigned a, unsigned b, const float e[2],
-                           const float n[2], float depth_m)
+/* Every beam strictly between a and b reaches depth_m beyond both: free
+ * space behind the opening (a concave corner shows none). */
+static int it2_detour_deep(const float r[HAL_BEAMS], unsigned a, unsigned b, float depth_m)
 {
-    float need2 = depth_m * depth_m * (n[0] * n[0] + n[1] * n[1]);
+    float beyond = (r[a] > r[b] ? r[a] : r[b]) + depth_m;
     for (unsigned i = a + 1u; i < b; i++) {
-        float dx = r[i] * dt->beam_cos[i] - e[0], dy = r[i] * dt->beam_sin[i] - e[1];
-        float beyond = dx * n[0] + dy * n[1];
-        if (!(beyond > 0.0f && beyond * beyond >= need2)) {
+        if (!(r[i] >= beyond)) {
             return 0;
         }
     }
@@ -157,19 +150,20 @@ static float it2_detour_reach2(const struct it2_detour *dt, const float r[HAL_BE
 }
 
 /* The gap bounded by beams a and b, if passable: its aim point and how
- * near the goal one sees through it. Each edge is put halfway to the next
- * beam inside, where it lies on average. */
+ * near the goal one sees through it. Each edge is put on the beam next to
+ * it inside at the range measured: the narrowest the opening can be with
+ * its edges at those ranges. */
 static int it2_detour_pair(const struct it2_detour *dt, const float r[HAL_BEAMS],
                            unsigned a, unsigned b, float keep_m, float gx, float gy,
                            float *reach2, float aim[2])
 {
-    float e[2] = { r[a] * dt->mid_cos[a], r[a] * dt->mid_sin[a] };
-    float wx = r[b] * dt->mid_cos[b - 1u] - e[0], wy = r[b] * dt->mid_sin[b - 1u] - e[1];
+    float e[2] = { r[a] * dt->beam_cos[a + 1u], r[a] * dt->beam_sin[a + 1u] };
+    float wx = r[b] * dt->beam_cos[b - 1u] - e[0], wy = r[b] * dt->beam_sin[b - 1u] - e[1];
     /* a quarter turn clockwise: away from the robot, which sees a to b
      * counter-clockwise */
     float n[2] = { wy, -wx };
     if (wx * wx + wy * wy < 4.0f * keep_m * keep_m ||
-        !it2_detour_deep(dt, r, a, b, e, n, 2.0f * keep_m)) {
+        !it2_detour_deep(r, a, b, 2.0f * keep_m)) {
         return 0;
     }
     *reach2 = it2_detour_reach2(dt, r, a, b, e, wx, wy, gx, gy);
@@ -187,8 +181,9 @@ int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
         r[i] = ranges[i] < range_max ? ranges[i] : range_max;
     }
-    for (unsigned a = 0; a + 2u < HAL_BEAMS; a++) {
-        for (unsigned b = a + 2u; b < HAL_BEAMS; b++) {
+    /* two free beams at least: one alone says nothing of the width */
+    for (unsigned a = 0; a + 3u < HAL_BEAMS; a++) {
+        for (unsigned b = a + 3u; b < HAL_BEAMS; b++) {
             if (!(r[a] < range_max && r[b] < range_max) ||
                 !it2_detour_pair(dt, r, a, b, keep_m, gx, gy, &d2, aim)) {
                 continue;

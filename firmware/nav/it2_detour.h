@@ -43,8 +43,6 @@ struct it2_detour {
     uint8_t through;      /* 1: steering for a gap */
     float beam_cos[HAL_BEAMS];  /* beam directions in the robot frame, */
     float beam_sin[HAL_BEAMS];  /* x forward, y left                   */
-    float mid_cos[HAL_BEAMS - 1]; /* halfway between beams i and i + 1 */
-    float mid_sin[HAL_BEAMS - 1];
     float act_cos[IT2_N_OUT];   /* heading change of each action */
     float act_sin[IT2_N_OUT];
 };
@@ -62,14 +60,15 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
 /* A new episode starts at goal distance d_goal: the policy acts. */
 void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
-/* The passable gap in ranges (the frame's beams, metres from the centre,
- * capped at range_max) whose aim point is nearest the goal (at gx, gy in
- * the robot frame), if that is nearer than reach_m: 1 and *gap, else 0.
- * A gap: beams a and b (b >= a + 2) saw obstacle points, every beam
- * between them reaches keep_m beyond both, and the two points, each put
- * on the inner neighbour of its beam (the edge may lie anywhere between
- * two beams), are at least 2 keep_m apart; its aim point lies beyond the
- * middle of the two by half their distance. */
+/* Of the passable gaps in ranges (the frame's beams, metres from the
+ * centre, capped at range_max), the one through which the beams see a
+ * free point nearest the goal (at gx, gy in the robot frame), if that
+ * point is nearer than reach_m: 1 and *gap, else 0. A gap: beams a and b
+ * (b >= a + 3) saw obstacle points; each edge, put on the beam next to it
+ * inside at its range (the narrowest the opening can be), lies at least
+ * 2 keep_m from the other; every beam between reaches 2 keep_m beyond
+ * both edges' ranges. Its aim point lies beyond the edges'
+ * middle by half their distance. */
 int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
                    float range_max, float keep_m, float gx, float gy,
                    float reach_m, struct it2_gap *gap);

@@ -3,6 +3,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
+#include <math.h>
 #include <cmocka.h>
 
 #include "nav/it2_detour.h"
@@ -33,13 +34,26 @@ static void state(float left, float front, float right, float bearing, float x[I
     x[3] = bearing;
 }
 
-/* One step of the layer on state x, the smallest range being its
- * nearest sector's (as it2_scan_min gives it). */
+/* Beams that read each sector's range on all five of its beams (beam 0
+ * rightmost): a scan with no gap in it. */
+static void sector_beams(const float x[IT2_N_IN], float ranges[HAL_BEAMS])
+{
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        int sector = i / HAL_BEAMS_PER_SECTOR; /* 0 right, 1 front, 2 left */
+        ranges[i] = x[2 - sector] * D;
+    }
+}
+
+/* One step of the layer on state x, the beams reading the sectors'
+ * ranges and the smallest range being its nearest sector's (as
+ * it2_scan_min gives it). */
 static int step(struct it2_detour *dt, const float x[IT2_N_IN], float d_goal, unsigned *a)
 {
+    float ranges[HAL_BEAMS];
     float near = x[0] < x[2] ? x[0] : x[2];
     float d_min = (near < x[1] ? near : x[1]) * D;
-    return it2_detour_step(dt, x, D, d_goal, d_min, a);
+    sector_beams(x, ranges);
+    return it2_detour_step(dt, ranges, x, D, d_goal, d_min, a);
 }
 
 /* Steps at a constant goal distance until the layer takes over; the count. */
@@ -219,6 +233,170 @@ static void test_reset_hands_control_back_to_the_policy(void **state_)
     assert_int_equal(step(&dt, x, 6.0f, &a), 0);
 }
 
+/* ---- gaps ---- */
+
+static float beam_rad(int i)
+{
+    return (-90.0f + (float)i * 180.0f / (float)(HAL_BEAMS - 1)) * 3.14159265f / 180.0f;
+}
+
+/* A wall across the heading dist metres ahead, open between y_lo and
+ * y_hi (left positive); beams through the opening or past the wall see
+ * nothing. */
+static void wall_ahead(float dist, float y_lo, float y_hi, float ranges[HAL_BEAMS])
+{
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        float c = cosf(beam_rad(i)), s = sinf(beam_rad(i));
+        float t = c > 1e-6f ? dist / c : 2.0f * D;
+        float y = t * s;
+        ranges[i] = (t > D || (y > y_lo && y < y_hi)) ? D : t;
+    }
+}
+
+/* A wall along the heading dist metres to the left, open between x_lo and
+ * x_hi ahead. */
+static void wall_left(float dist, float x_lo, float x_hi, float ranges[HAL_BEAMS])
+{
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        float c = cosf(beam_rad(i)), s = sinf(beam_rad(i));
+        float t = s > 1e-6f ? dist / s : 2.0f * D;
+        float x = t * c;
+        ranges[i] = (t > D || (x > x_lo && x < x_hi)) ? D : t;
+    }
+}
+
+static float min_range(const float ranges[HAL_BEAMS])
+{
+    float m = D;
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        m = ranges[i] < m ? ranges[i] : m;
+    }
+    return m;
+}
+
+/* The network state of a scan: each sector's smallest range. */
+static void sectors_of(const float ranges[HAL_BEAMS], float bearing, float x[IT2_N_IN])
+{
+    for (int s = 0; s < 3; s++) {
+        float m = D;
+        for (int i = s * HAL_BEAMS_PER_SECTOR; i < (s + 1) * HAL_BEAMS_PER_SECTOR; i++) {
+            m = ranges[i] < m ? ranges[i] : m;
+        }
+        x[2 - s] = m / D;
+    }
+    x[3] = bearing;
+}
+
+static const float keep = 0.3f; /* robot radius 0.2 m + the shield's 0.1 m */
+
+static void test_a_gap_wider_than_the_robot_and_its_margins_is_found(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float r[HAL_BEAMS];
+    struct it2_gap gap;
+    wall_ahead(1.0f, -0.5f, 0.5f, r);
+    assert_int_equal(it2_detour_gap(&dt, r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
+    assert_true(gap.aim_x > 1.0f);              /* beyond the wall */
+    assert_true(fabsf(gap.aim_y) < 0.15f);      /* through the opening's middle */
+}
+
+static void test_a_gap_narrower_than_the_robot_and_its_margins_is_refused(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float r[HAL_BEAMS];
+    struct it2_gap gap;
+    wall_ahead(1.0f, -0.24f, 0.24f, r); /* the dead end's 0.48 m */
+    assert_int_equal(it2_detour_gap(&dt, r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
+}
+
+static void test_a_concave_corner_is_no_gap(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float ahead[HAL_BEAMS], left[HAL_BEAMS], r[HAL_BEAMS];
+    struct it2_gap gap;
+    wall_ahead(0.8f, 10.0f, 10.0f, ahead); /* no opening */
+    wall_left(0.8f, 10.0f, 10.0f, left);
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        r[i] = ahead[i] < left[i] ? ahead[i] : left[i];
+    }
+    assert_int_equal(it2_detour_gap(&dt, r, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
+}
+
+static void test_a_gap_showing_nothing_nearer_the_goal_is_not_taken(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float r[HAL_BEAMS];
+    struct it2_gap gap;
+    wall_ahead(1.0f, -0.5f, 0.5f, r);
+    /* the goal 6 m behind: nothing seen through the gap is within 5.9 m */
+    assert_int_equal(it2_detour_gap(&dt, r, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(&dt, r, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
+}
+
+static void test_following_turns_into_a_passable_gap_towards_the_goal(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a = 99u;
+    struct it2_detour dt = following_left(x);
+    wall_left(0.7f, 0.5f, 1.5f, r); /* the followed wall opens ahead-left */
+    sectors_of(r, 0.25f, x);        /* the goal 45 deg left, beyond the wall */
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
+    assert_int_equal(a, LEFT30);
+    assert_int_equal(dt.through, 1);
+}
+
+static void test_following_passes_a_gap_too_narrow_for_the_robot(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a = 99u;
+    struct it2_detour dt = following_left(x);
+    wall_left(0.7f, 0.8f, 1.2f, r); /* 0.4 m */
+    sectors_of(r, 0.25f, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
+    assert_int_equal(dt.through, 0);
+    assert_int_equal(dt.side, 1); /* still following */
+}
+
+static void test_out_of_sight_of_the_gap_the_detour_ends(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    wall_left(0.7f, 0.5f, 1.5f, r);
+    sectors_of(r, 0.25f, x);
+    it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a);
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        r[i] = D; /* through: nothing in sight */
+    }
+    sectors_of(r, 0.1f, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 0);
+    assert_int_equal(dt.side, 0);
+    assert_int_equal(dt.through, 0);
+}
+
+static void test_a_blocked_goal_steers_for_a_gap_before_any_stall(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a = 99u;
+    wall_ahead(1.0f, 0.6f, 1.6f, r); /* the goal ahead behind the wall, a gap to the left */
+    sectors_of(r, 0.0f, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
+    assert_true(a == LEFT30 || a == LEFT15);
+    assert_int_equal(dt.side, 0); /* no detour under way */
+}
+
+static void test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a = 99u;
+    wall_ahead(1.5f, 0.6f, 1.6f, r); /* the goal beam reads 1.5 m: beyond 2 follow_m */
+    sectors_of(r, 0.0f, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 0);
+    assert_int_equal(a, 99u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -237,6 +415,15 @@ int main(void)
         cmocka_unit_test(test_boundary_at_the_follow_range_goes_straight),
         cmocka_unit_test(test_lost_boundary_is_a_corner_to_turn_round_then_a_search),
         cmocka_unit_test(test_reset_hands_control_back_to_the_policy),
+        cmocka_unit_test(test_a_gap_wider_than_the_robot_and_its_margins_is_found),
+        cmocka_unit_test(test_a_gap_narrower_than_the_robot_and_its_margins_is_refused),
+        cmocka_unit_test(test_a_concave_corner_is_no_gap),
+        cmocka_unit_test(test_a_gap_showing_nothing_nearer_the_goal_is_not_taken),
+        cmocka_unit_test(test_following_turns_into_a_passable_gap_towards_the_goal),
+        cmocka_unit_test(test_following_passes_a_gap_too_narrow_for_the_robot),
+        cmocka_unit_test(test_out_of_sight_of_the_gap_the_detour_ends),
+        cmocka_unit_test(test_a_blocked_goal_steers_for_a_gap_before_any_stall),
+        cmocka_unit_test(test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
