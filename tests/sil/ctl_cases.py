@@ -395,3 +395,30 @@ def test_the_detour_option_takes_the_greedy_robot_out_of_the_u_trap():
         # out of the U and round an arm: the path leaves the band between
         # the arms (y 3.2 .. 6.8) before the goal
         assert any(y > 7.2 or y < 2.8 for _, y in ev["path"]), "never left the U's band"
+
+
+def narrow_gap_run(out, *extra):
+    """10 training episodes on the narrow gap, seed 3, then the greedy run."""
+    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "narrow-gap.json"),
+                        "--algo", "it2fnn-q", "--episodes", "10", "--seed", "3",
+                        "--out", out, "--quiet", *extra],
+                       capture_output=True, text=True, timeout=180)
+    assert p.returncode == 0, p.stderr
+    return json.load(open(os.path.join(out, "result.json")))
+
+
+@case
+def test_without_the_detour_option_the_narrow_gap_holds_the_greedy_robot():
+    with tempfile.TemporaryDirectory() as tmp:
+        r = narrow_gap_run(tmp)
+        assert r["eval"]["outcome"] != "goal", r["eval"]["outcome"]
+
+
+@case
+def test_the_detour_option_takes_the_greedy_robot_through_the_narrow_gap():
+    with tempfile.TemporaryDirectory() as tmp:
+        ev = narrow_gap_run(tmp, "--detour-stall", "50")["eval"]
+        assert ev["outcome"] == "goal", ev["outcome"]
+        # the wall at y 4.85 .. 5.15 is open only for x in 4.5 .. 5.5
+        crossing = [x for x, y in ev["path"] if 4.85 <= y <= 5.15]
+        assert crossing and all(4.5 < x < 5.5 for x in crossing), crossing[:5]
