@@ -21,6 +21,22 @@
 
 static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
 
+/* Beam directions in the robot frame (x forward, y left), made when a gap
+ * is looked for rather than kept: static RAM is the scarcer on the MCU. */
+struct it2_detour_fan {
+    float c[HAL_BEAMS];
+    float s[HAL_BEAMS];
+};
+
+static void it2_detour_fan(struct it2_detour_fan *fan)
+{
+    const float step = (float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1);
+    for (unsigned i = 0; i < HAL_BEAMS; i++) {
+        float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
+        it2_sincosf(a, &fan->s[i], &fan->c[i]);
+    }
+}
+
 void it2_detour_cfg_default(struct it2_detour_cfg *cfg)
 {
     cfg->stall_steps = IT2_DETOUR_STALL_STEPS;
@@ -31,16 +47,7 @@ void it2_detour_cfg_default(struct it2_detour_cfg *cfg)
 
 void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg)
 {
-    const float step = (float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1);
     dt->cfg = *cfg;
-    for (unsigned i = 0; i < HAL_BEAMS; i++) {
-        float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
-        it2_sincosf(a, &dt->beam_sin[i], &dt->beam_cos[i]);
-    }
-    for (unsigned a = 0; a < IT2_N_OUT; a++) {
-        it2_sincosf(it2_detour_action_deg[a] * IT2_DETOUR_DEG_TO_RAD,
-                    &dt->act_sin[a], &dt->act_cos[a]);
-    }
     it2_detour_reset(dt, 0.0f);
 }
 
@@ -131,13 +138,13 @@ static int it2_detour_deep(const float r[HAL_BEAMS], unsigned a, unsigned b, flo
 /* Squared distance from the goal (gx, gy) to the nearest free point a
  * beam between a and b saw beyond the line from e along w (the points
  * TangentBug reaches for). */
-static float it2_detour_reach2(const struct it2_detour *dt, const float r[HAL_BEAMS],
+static float it2_detour_reach2(const struct it2_detour_fan *fan, const float r[HAL_BEAMS],
                                unsigned a, unsigned b, const float e[2],
                                float wx, float wy, float gx, float gy)
 {
     float best = 3.4e38f, ew = e[0] * wy - e[1] * wx;
     for (unsigned i = a + 1u; i < b; i++) {
-        float c = dt->beam_cos[i], s = dt->beam_sin[i];
+        float c = fan->c[i], s = fan->s[i];
         float uw = c * wy - s * wx;
         float t0 = uw != 0.0f ? ew / uw : 0.0f; /* where the beam crosses the line */
         float t = gx * c + gy * s;
@@ -153,12 +160,12 @@ static float it2_detour_reach2(const struct it2_detour *dt, const float r[HAL_BE
  * near the goal one sees through it. Each edge is put on the beam next to
  * it inside at the range measured: the narrowest the opening can be with
  * its edges at those ranges. */
-static int it2_detour_pair(const struct it2_detour *dt, const float r[HAL_BEAMS],
+static int it2_detour_pair(const struct it2_detour_fan *fan, const float r[HAL_BEAMS],
                            unsigned a, unsigned b, float keep_m, float gx, float gy,
                            float *reach2, float aim[2])
 {
-    float e[2] = { r[a] * dt->beam_cos[a + 1u], r[a] * dt->beam_sin[a + 1u] };
-    float wx = r[b] * dt->beam_cos[b - 1u] - e[0], wy = r[b] * dt->beam_sin[b - 1u] - e[1];
+    float e[2] = { r[a] * fan->c[a + 1u], r[a] * fan->s[a + 1u] };
+    float wx = r[b] * fan->c[b - 1u] - e[0], wy = r[b] * fan->s[b - 1u] - e[1];
     /* a quarter turn clockwise: away from the robot, which sees a to b
      * counter-clockwise */
     float n[2] = { wy, -wx };
@@ -166,18 +173,19 @@ static int it2_detour_pair(const struct it2_detour *dt, const float r[HAL_BEAMS]
         !it2_detour_deep(r, a, b, 2.0f * keep_m)) {
         return 0;
     }
-    *reach2 = it2_detour_reach2(dt, r, a, b, e, wx, wy, gx, gy);
+    *reach2 = it2_detour_reach2(fan, r, a, b, e, wx, wy, gx, gy);
     aim[0] = e[0] + 0.5f * wx + 0.5f * n[0];
     aim[1] = e[1] + 0.5f * wy + 0.5f * n[1];
     return 1;
 }
 
-int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
-                   float range_max, float keep_m, float gx, float gy,
-                   float reach_m, struct it2_gap *gap)
+int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
+                   float gx, float gy, float reach_m, struct it2_gap *gap)
 {
+    struct it2_detour_fan fan;
     float r[HAL_BEAMS], best = reach_m * reach_m, aim[2], d2;
     int found = 0;
+    it2_detour_fan(&fan);
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
         r[i] = ranges[i] < range_max ? ranges[i] : range_max;
     }
@@ -185,7 +193,7 @@ int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
     for (unsigned a = 0; a + 3u < HAL_BEAMS; a++) {
         for (unsigned b = a + 3u; b < HAL_BEAMS; b++) {
             if (!(r[a] < range_max && r[b] < range_max) ||
-                !it2_detour_pair(dt, r, a, b, keep_m, gx, gy, &d2, aim)) {
+                !it2_detour_pair(&fan, r, a, b, keep_m, gx, gy, &d2, aim)) {
                 continue;
             }
             if (d2 < best) {
@@ -229,12 +237,14 @@ static int it2_detour_blocked(const struct it2_detour *dt, const float ranges[HA
 }
 
 /* The action heading most nearly at (x, y). */
-static unsigned it2_detour_aim(const struct it2_detour *dt, float x, float y)
+static unsigned it2_detour_aim(float x, float y)
 {
     unsigned best = IT2_ACT_STRAIGHT;
-    float best_dot = dt->act_cos[best] * x + dt->act_sin[best] * y;
+    float best_dot = x; /* straight on: heading change 0 */
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
-        float dot = dt->act_cos[a] * x + dt->act_sin[a] * y;
+        float s, c;
+        it2_sincosf(it2_detour_action_deg[a] * IT2_DETOUR_DEG_TO_RAD, &s, &c);
+        float dot = c * x + s * y;
         if (dot > best_dot) {
             best_dot = dot;
             best = a;
@@ -257,10 +267,10 @@ static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEA
         return 0;
     }
     it2_detour_goal(d_goal, bearing, &gx, &gy);
-    if (!it2_detour_gap(dt, ranges, range_max, IT2_DETOUR_KEEP_M, gx, gy, reach, &gap)) {
+    if (!it2_detour_gap(ranges, range_max, IT2_DETOUR_KEEP_M, gx, gy, reach, &gap)) {
         return 0;
     }
-    *action = it2_detour_aim(dt, gap.aim_x, gap.aim_y);
+    *action = it2_detour_aim(gap.aim_x, gap.aim_y);
     return 1;
 }
 

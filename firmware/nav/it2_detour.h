@@ -41,10 +41,6 @@ struct it2_detour {
     uint8_t lost;         /* steps since the boundary was last in reach */
     int8_t side;          /* 0: the policy acts; +1 boundary kept on the left, -1 right */
     uint8_t through;      /* 1: steering for a gap */
-    float beam_cos[HAL_BEAMS];  /* beam directions in the robot frame, */
-    float beam_sin[HAL_BEAMS];  /* x forward, y left                   */
-    float act_cos[IT2_N_OUT];   /* heading change of each action */
-    float act_sin[IT2_N_OUT];
 };
 
 /* A gap between two obstacle points the beams saw, in the robot frame
@@ -69,9 +65,8 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal);
  * 2 keep_m from the other; every beam between reaches 2 keep_m beyond
  * both edges' ranges. Its aim point lies beyond the edges'
  * middle by half their distance. */
-int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
-                   float range_max, float keep_m, float gx, float gy,
-                   float reach_m, struct it2_gap *gap);
+int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
+                   float gx, float gy, float reach_m, struct it2_gap *gap);
 
 /* One step with the frame's beams (metres from the centre), the network
  * state x (sectors / D, bearing / pi, see it2_state.h), the sensor range

@@ -291,27 +291,24 @@ static const float keep = 0.3f; /* robot radius 0.2 m + the shield's 0.1 m */
 
 static void test_a_gap_wider_than_the_robot_and_its_margins_is_found(void **state_)
 {
-    struct it2_detour dt = detour_on(50u);
     float r[HAL_BEAMS];
     struct it2_gap gap;
     wall_ahead(1.0f, -0.5f, 0.5f, r);
-    assert_int_equal(it2_detour_gap(&dt, r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
+    assert_int_equal(it2_detour_gap(r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
     assert_true(gap.aim_x > 1.0f);              /* beyond the wall */
     assert_true(fabsf(gap.aim_y) < 0.15f);      /* through the opening's middle */
 }
 
 static void test_a_gap_narrower_than_the_robot_and_its_margins_is_refused(void **state_)
 {
-    struct it2_detour dt = detour_on(50u);
     float r[HAL_BEAMS];
     struct it2_gap gap;
     wall_ahead(1.0f, -0.24f, 0.24f, r); /* the dead end's 0.48 m */
-    assert_int_equal(it2_detour_gap(&dt, r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
 }
 
 static void test_a_concave_corner_is_no_gap(void **state_)
 {
-    struct it2_detour dt = detour_on(50u);
     float ahead[HAL_BEAMS], left[HAL_BEAMS], r[HAL_BEAMS];
     struct it2_gap gap;
     wall_ahead(0.8f, 10.0f, 10.0f, ahead); /* no opening */
@@ -319,18 +316,17 @@ static void test_a_concave_corner_is_no_gap(void **state_)
     for (int i = 0; i < HAL_BEAMS; i++) {
         r[i] = ahead[i] < left[i] ? ahead[i] : left[i];
     }
-    assert_int_equal(it2_detour_gap(&dt, r, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
 }
 
 static void test_a_gap_showing_nothing_nearer_the_goal_is_not_taken(void **state_)
 {
-    struct it2_detour dt = detour_on(50u);
     float r[HAL_BEAMS];
     struct it2_gap gap;
     wall_ahead(1.0f, -0.5f, 0.5f, r);
     /* the goal 6 m behind: nothing seen through the gap is within 5.9 m */
-    assert_int_equal(it2_detour_gap(&dt, r, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
-    assert_int_equal(it2_detour_gap(&dt, r, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
+    assert_int_equal(it2_detour_gap(r, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
 }
 
 static void test_following_turns_into_a_passable_gap_towards_the_goal(void **state_)
