@@ -168,7 +168,7 @@ static int it2_detour_pair(const struct it2_detour_fan *fan, const float r[HAL_B
     float wx = r[b] * fan->c[b - 1u] - e[0], wy = r[b] * fan->s[b - 1u] - e[1];
     /* a quarter turn clockwise: away from the robot, which sees a to b
      * counter-clockwise */
-    float n[2] = { wy, -wx };
+    const float n[2] = { wy, -wx };
     if (wx * wx + wy * wy < 4.0f * keep_m * keep_m ||
         !it2_detour_deep(r, a, b, 2.0f * keep_m)) {
         return 0;
