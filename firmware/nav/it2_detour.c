@@ -21,19 +21,26 @@
 
 static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
 
-/* Beam directions in the robot frame (x forward, y left), made when a gap
- * is looked for rather than kept: static RAM is the scarcer on the MCU. */
-struct it2_detour_fan {
+/* A frame's beams as the gap rule reads them: ranges capped at D, how far
+ * along each the robot's centre can go (keep short of what it hit), and
+ * the beam directions in the robot frame (x forward, y left), made here
+ * rather than kept: static RAM is the scarcer on the MCU. */
+struct it2_detour_scan {
+    float r[HAL_BEAMS];
+    float free[HAL_BEAMS];
     float c[HAL_BEAMS];
     float s[HAL_BEAMS];
 };
 
-static void it2_detour_fan(struct it2_detour_fan *fan)
+static void it2_detour_scan(const float ranges[HAL_BEAMS], float range_max, float keep_m,
+                            struct it2_detour_scan *sc)
 {
     const float step = (float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1);
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
         float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
-        it2_sincosf(a, &fan->s[i], &fan->c[i]);
+        it2_sincosf(a, &sc->s[i], &sc->c[i]);
+        sc->r[i] = ranges[i] < range_max ? ranges[i] : range_max;
+        sc->free[i] = sc->r[i] < range_max ? sc->r[i] - keep_m : sc->r[i];
     }
 }
 
@@ -135,21 +142,20 @@ static int it2_detour_deep(const float r[HAL_BEAMS], unsigned a, unsigned b, flo
     return 1;
 }
 
-/* Squared distance from the goal (gx, gy) to the nearest free point a
- * beam between a and b saw beyond the line from e along w (the points
- * TangentBug reaches for). */
-static float it2_detour_reach2(const struct it2_detour_fan *fan, const float r[HAL_BEAMS],
-                               unsigned a, unsigned b, const float e[2],
-                               float wx, float wy, float gx, float gy)
+/* Squared distance from the goal (gx, gy) to the nearest point the
+ * robot's centre can reach along a beam between a and b beyond the line
+ * from e along w (the points TangentBug reaches for). */
+static float it2_detour_reach2(const struct it2_detour_scan *sc, unsigned a, unsigned b,
+                               const float e[2], float wx, float wy, float gx, float gy)
 {
     float best = 3.4e38f, ew = e[0] * wy - e[1] * wx;
     for (unsigned i = a + 1u; i < b; i++) {
-        float c = fan->c[i], s = fan->s[i];
+        float c = sc->c[i], s = sc->s[i];
         float uw = c * wy - s * wx;
         float t0 = uw != 0.0f ? ew / uw : 0.0f; /* where the beam crosses the line */
         float t = gx * c + gy * s;
         t = t < t0 ? t0 : t;
-        t = t > r[i] ? r[i] : t;
+        t = t > sc->free[i] ? sc->free[i] : t;
         float dx = gx - t * c, dy = gy - t * s, d2 = dx * dx + dy * dy;
         best = d2 < best ? d2 : best;
     }
@@ -160,12 +166,13 @@ static float it2_detour_reach2(const struct it2_detour_fan *fan, const float r[H
  * near the goal one sees through it. Each edge is put on the beam next to
  * it inside at the range measured: the narrowest the opening can be with
  * its edges at those ranges. */
-static int it2_detour_pair(const struct it2_detour_fan *fan, const float r[HAL_BEAMS],
-                           unsigned a, unsigned b, float keep_m, float gx, float gy,
-                           float *reach2, float aim[2])
+static int it2_detour_pair(const struct it2_detour_scan *sc, unsigned a, unsigned b,
+                           float keep_m, float gx, float gy, float *reach2,
+                           struct it2_gap *gap)
 {
-    float e[2] = { r[a] * fan->c[a + 1u], r[a] * fan->s[a + 1u] };
-    float wx = r[b] * fan->c[b - 1u] - e[0], wy = r[b] * fan->s[b - 1u] - e[1];
+    const float *r = sc->r;
+    float e[2] = { r[a] * sc->c[a + 1u], r[a] * sc->s[a + 1u] };
+    float wx = r[b] * sc->c[b - 1u] - e[0], wy = r[b] * sc->s[b - 1u] - e[1];
     /* a quarter turn clockwise: away from the robot, which sees a to b
      * counter-clockwise */
     const float n[2] = { wy, -wx };
@@ -173,33 +180,32 @@ static int it2_detour_pair(const struct it2_detour_fan *fan, const float r[HAL_B
         !it2_detour_deep(r, a, b, 2.0f * keep_m)) {
         return 0;
     }
-    *reach2 = it2_detour_reach2(fan, r, a, b, e, wx, wy, gx, gy);
-    aim[0] = e[0] + 0.5f * wx + 0.5f * n[0];
-    aim[1] = e[1] + 0.5f * wy + 0.5f * n[1];
+    *reach2 = it2_detour_reach2(sc, a, b, e, wx, wy, gx, gy);
+    float mx = e[0] + 0.5f * wx, my = e[1] + 0.5f * wy;
+    gap->aim_x = mx + 0.5f * n[0];
+    gap->aim_y = my + 0.5f * n[1];
+    gap->inside = mx * mx + my * my <= 0.25f * (wx * wx + wy * wy);
     return 1;
 }
 
 int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
                    float gx, float gy, float reach_m, struct it2_gap *gap)
 {
-    struct it2_detour_fan fan;
-    float r[HAL_BEAMS], best = reach_m * reach_m, aim[2], d2;
+    struct it2_detour_scan sc;
+    struct it2_gap g;
+    float best = reach_m * reach_m, d2;
     int found = 0;
-    it2_detour_fan(&fan);
-    for (unsigned i = 0; i < HAL_BEAMS; i++) {
-        r[i] = ranges[i] < range_max ? ranges[i] : range_max;
-    }
+    it2_detour_scan(ranges, range_max, keep_m, &sc);
     /* two free beams at least: one alone says nothing of the width */
     for (unsigned a = 0; a + 3u < HAL_BEAMS; a++) {
         for (unsigned b = a + 3u; b < HAL_BEAMS; b++) {
-            if (!(r[a] < range_max && r[b] < range_max) ||
-                !it2_detour_pair(&fan, r, a, b, keep_m, gx, gy, &d2, aim)) {
+            if (!(sc.r[a] < range_max && sc.r[b] < range_max) ||
+                !it2_detour_pair(&sc, a, b, keep_m, gx, gy, &d2, &g)) {
                 continue;
             }
             if (d2 < best) {
                 best = d2;
-                gap->aim_x = aim[0];
-                gap->aim_y = aim[1];
+                *gap = g;
                 found = 1;
             }
         }
@@ -271,6 +277,9 @@ static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEA
         return 0;
     }
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
+    if (dt->side != 0) {
+        dt->through = (dt->through == 2u || gap.inside) ? 2u : 1u;
+    }
     return 1;
 }
 
@@ -283,14 +292,12 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
     }
     it2_detour_progress(dt, d_goal);
     if (it2_detour_gap_step(dt, ranges, x[3], range_max, d_goal, action)) {
-        dt->through = dt->side != 0;
         return 1;
     }
-    if (dt->through) {
-        /* through the gap, out of sight of it: the detour is over */
-        dt->through = 0;
-        dt->side = 0;
+    if (dt->through == 2u) {
+        dt->side = 0; /* out of sight of the gap it was in: through, the detour is over */
     }
+    dt->through = 0; /* lost from short of it: the follow goes on */
     it2_detour_mode(dt, x, d_goal, d_min);
     if (dt->side == 0) {
         return 0;

@@ -40,7 +40,7 @@ struct it2_detour {
     uint16_t stalled;     /* steps since d_best last improved */
     uint8_t lost;         /* steps since the boundary was last in reach */
     int8_t side;          /* 0: the policy acts; +1 boundary kept on the left, -1 right */
-    uint8_t through;      /* 1: steering for a gap */
+    uint8_t through;      /* a detour steering for a gap: 1 short of it, 2 in it */
 };
 
 /* A gap between two obstacle points the beams saw, in the robot frame
@@ -48,6 +48,7 @@ struct it2_detour {
 struct it2_gap {
     float aim_x;
     float aim_y;
+    int inside;   /* 1: the robot's centre lies within the disc on its edges */
 };
 
 /* Configure and start an episode at goal distance 0. */
@@ -57,13 +58,15 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
 void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
 /* Of the passable gaps in ranges (the frame's beams, metres from the
- * centre, capped at range_max), the one through which the beams see a
- * free point nearest the goal (at gx, gy in the robot frame), if that
- * point is nearer than reach_m: 1 and *gap, else 0. A gap: beams a and b
+ * centre, capped at range_max), the one through which the beams show a
+ * point the robot's centre can reach (keep_m short of what a beam hit)
+ * nearest the goal (at gx, gy in the robot frame), if that point is
+ * nearer than reach_m: 1 and *gap, else 0. A gap: beams a and b
  * (b >= a + 3) saw obstacle points; each edge, put on the beam next to it
  * inside at its range (the narrowest the opening can be), lies at least
  * 2 keep_m from the other; every beam between reaches 2 keep_m beyond
- * both edges' ranges. Its aim point lies beyond the edges'
+ * both edges' ranges. The robot is inside it when nearer the edges'
+ * middle than half their distance. Its aim point lies beyond the edges'
  * middle by half their distance. */
 int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
                    float gx, float gy, float reach_m, struct it2_gap *gap);

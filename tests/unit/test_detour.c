@@ -353,7 +353,25 @@ static void test_following_passes_a_gap_too_narrow_for_the_robot(void **state_)
     assert_int_equal(dt.side, 1); /* still following */
 }
 
-static void test_out_of_sight_of_the_gap_the_detour_ends(void **state_)
+static void test_out_of_sight_of_the_gap_it_was_in_the_detour_ends(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    wall_ahead(0.3f, -0.5f, 0.5f, r); /* in the mouth of a 1 m gap */
+    sectors_of(r, 0.0f, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
+    assert_int_equal(dt.through, 2);
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        r[i] = D; /* through: nothing in sight */
+    }
+    sectors_of(r, 0.0f, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 0);
+    assert_int_equal(dt.side, 0);
+    assert_int_equal(dt.through, 0);
+}
+
+static void test_a_gap_lost_from_short_of_it_leaves_the_follow_going(void **state_)
 {
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a;
@@ -361,12 +379,10 @@ static void test_out_of_sight_of_the_gap_the_detour_ends(void **state_)
     wall_left(0.7f, 0.5f, 1.5f, r);
     sectors_of(r, 0.25f, x);
     it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a);
-    for (int i = 0; i < HAL_BEAMS; i++) {
-        r[i] = D; /* through: nothing in sight */
-    }
-    sectors_of(r, 0.1f, x);
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 0);
-    assert_int_equal(dt.side, 0);
+    assert_int_equal(dt.through, 1);
+    state(0.7f, 3.0f, 5.0f, 0.25f, x); /* the wall again, no gap */
+    assert_int_equal(step(&dt, x, 6.0f, &a), 1);
+    assert_int_equal(dt.side, 1);
     assert_int_equal(dt.through, 0);
 }
 
@@ -417,7 +433,8 @@ int main(void)
         cmocka_unit_test(test_a_gap_showing_nothing_nearer_the_goal_is_not_taken),
         cmocka_unit_test(test_following_turns_into_a_passable_gap_towards_the_goal),
         cmocka_unit_test(test_following_passes_a_gap_too_narrow_for_the_robot),
-        cmocka_unit_test(test_out_of_sight_of_the_gap_the_detour_ends),
+        cmocka_unit_test(test_out_of_sight_of_the_gap_it_was_in_the_detour_ends),
+        cmocka_unit_test(test_a_gap_lost_from_short_of_it_leaves_the_follow_going),
         cmocka_unit_test(test_a_blocked_goal_steers_for_a_gap_before_any_stall),
         cmocka_unit_test(test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy),
     };
