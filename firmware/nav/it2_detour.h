@@ -11,11 +11,13 @@
  * than where it met the boundary (Bug's leave rule); then the policy acts
  * again. It also takes over when the robot comes within hit_m of an
  * obstacle (Bug's hit point), which a policy creeping along a boundary
- * towards the goal never counts as a stall. While it follows, a gap the
- * beams show passable (wider than the robot's diameter plus
- * IT2_DETOUR_GAP_CLEAR_M each side) whose far side lies nearer the goal
- * is taken: the layer steers through it, then hands back to the policy.
- * Needs no map and no pose: the beams, goal distance and bearing. */
+ * towards the goal never counts as a stall. While it follows, or while
+ * the policy acts with the goal blocked close ahead, a gap the beams show
+ * passable (wider than the robot's diameter plus IT2_DETOUR_GAP_CLEAR_M
+ * each side) through which the robot can reach a point nearer the goal
+ * than its best is steered through (TangentBug's leave rule); a follow
+ * ends once through it. Needs no map and no pose: the beams, goal
+ * distance and bearing (docs/model.md, "Detour layer"). */
 #ifndef IT2_DETOUR_H
 #define IT2_DETOUR_H
 
