@@ -295,31 +295,31 @@ def figure(cells, rows, path):
     for i, m in enumerate(maps):
         for j, kind in enumerate(kinds):
             ax = axes[i][j]
+            ns = set()
             for algo in algos:
-                pts = []
-                for (mm, kk, ll, a), c in cells.items():
-                    if mm == m and a == algo and kk in ("none", kind):
-                        pts.append((ll, c))
-                pts.sort(key=lambda t: t[0])
+                pts = sorted(((ll, c) for (mm, kk, ll, a), c in cells.items()
+                              if mm == m and a == algo and kk in ("none", kind)),
+                             key=lambda t: t[0])
                 if not pts:
                     continue
+                ns.update(c["n"] for _, c in pts)
                 xs = [100 * (ll + offsets[algo]) for ll, _ in pts]
                 ys = [c["success"][1] for _, c in pts]
                 lo = [c["success"][1] - c["success"][2] for _, c in pts]
                 hi = [c["success"][3] - c["success"][1] for _, c in pts]
-                n = "/".join(sorted({str(c["n"]) for _, c in pts}))
                 ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", ms=4, capsize=3, lw=1.4,
-                            color=COLOR.get(algo),
-                            label="%s (n=%s)" % (LABEL.get(algo, algo), n))
-            ax.set_title("%s, %s" % (m, KIND_LABEL[kind]), fontsize=10)
+                            color=COLOR.get(algo), label=LABEL.get(algo, algo))
+            n = "-" if not ns else "%d" % min(ns) if len(ns) == 1 else "%d-%d" % (min(ns), max(ns))
+            ax.set_title("%s, %s (n = %s per point)" % (m, KIND_LABEL[kind], n), fontsize=10)
             ax.set_xlabel("%s (%%)" % KIND_LABEL[kind])
             ax.set_ylim(-0.03, 1.03)
             ax.grid(alpha=0.3)
             if j == 0:
                 ax.set_ylabel("greedy success")
-            if i == 0 and j == 0:
-                ax.legend(fontsize=8, loc="lower left")
-    fig.tight_layout()
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=max(1, len(algos)), fontsize=9,
+               frameon=False)
+    fig.tight_layout(rect=(0, 0.07 if len(maps) == 1 else 0.04, 1, 1))
     fig.savefig(path, dpi=110, metadata={"Software": None})
     plt.close(fig)
     return path
