@@ -33,11 +33,7 @@ from common import geometry, robot  # noqa: E402
 
 CASES = []
 PROBES = {}
-
-
-def case(fn):
-    CASES.append((fn.__name__, fn))
-    return fn
+case = cmocka_runner.collector(CASES)
 
 
 def f32(x):

@@ -2,6 +2,8 @@
 tools/run-tests counts every case of a suite, not the suite as one test.
 
   main(cases, argv, jobs=1, retry=(), finish=None) -> exit status
+  case = collector(CASES)   a decorator adding (name, function) to CASES
+  near(a, b, tol, what)     assert |a - b| <= tol, naming what differs
 
 cases: (name, function) pairs; argv: [-j N] [SUBSTRING...] picks the cases
 whose name holds a substring; a case raising one of `retry` runs once
@@ -11,6 +13,17 @@ import sys
 import time
 import traceback
 from concurrent.futures import ThreadPoolExecutor
+
+
+def collector(cases):
+    def case(fn):
+        cases.append((fn.__name__, fn))
+        return fn
+    return case
+
+
+def near(a, b, tol, what=""):
+    assert abs(a - b) <= tol, "%s: %r is not within %g of %r" % (what, a, tol, b)
 
 
 def _run_case(item, retry):

@@ -32,11 +32,7 @@ CASES = []
 VECTORS = {}     # name -> (wire bytes, {field: value})
 ORDER = []       # names in the order printed
 ARGS = {}
-
-
-def case(fn):
-    CASES.append((fn.__name__, fn))
-    return fn
+case = cmocka_runner.collector(CASES)
 
 
 def load_bridge():

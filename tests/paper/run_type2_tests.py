@@ -26,15 +26,8 @@ from paper import sweep, type2  # noqa: E402
 
 TMP = tempfile.mkdtemp(prefix="type2-tests-")
 CASES = []
-
-
-def case(fn):
-    CASES.append((fn.__name__, fn))
-    return fn
-
-
-def near(a, b, tol, what=""):
-    assert abs(a - b) <= tol, "%s: %r is not within %g of %r" % (what, a, tol, b)
+case = cmocka_runner.collector(CASES)
+near = cmocka_runner.near
 
 
 # ------------------------------------------------------------- statistics

@@ -11,17 +11,13 @@ import subprocess
 import sys
 import time
 
-from runner import case, main, port
+from runner import case, main, near, port
 from silkit import (BEAMS, DT, MAPS, RADIUS, RANGE, ROOT, Cmd, beam_angle, check_map,
                     clearance, expected_ranges, load, run_sim, solvable, wheels)
 
 
 def test_map(name):
     return os.path.join(MAPS, name)
-
-
-def near(a, b, tol, what=""):
-    assert abs(a - b) <= tol, "%s: %r is not within %g of %r" % (what, a, tol, b)
 
 
 def no_errors(run):

@@ -8,8 +8,10 @@ import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
+from cmocka_runner import near  # noqa: E402,F401  (run_sil takes it from here)
 
 CASES = []
+case = cmocka_runner.collector(CASES)
 # A fresh block of ports per run: two runs of this suite at once (two
 # engineers' `make test`) must not hear each other, and LCM's multicast
 # sockets are told apart by port alone. IT2_SIL_PORT fixes the base.
@@ -22,11 +24,6 @@ _port_lock = threading.Lock()
 def port():
     with _port_lock:
         return next(_ports)
-
-
-def case(fn):
-    CASES.append((fn.__name__, fn))
-    return fn
 
 
 def main(argv):

@@ -24,15 +24,8 @@ from viz import palette as P  # noqa: E402
 from viz import runlog, world  # noqa: E402
 
 CASES = []
-
-
-def case(fn):
-    CASES.append((fn.__name__, fn))
-    return fn
-
-
-def near(a, b, tol, what=""):
-    assert abs(a - b) <= tol, "%s: %r is not within %g of %r" % (what, a, tol, b)
+case = cmocka_runner.collector(CASES)
+near = cmocka_runner.near
 
 
 # --- geometry -------------------------------------------------------------
