@@ -523,9 +523,14 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
         return IT2_E_RANGE;
     }
     /* Both ends of a (near) point interval are the same average summed in
-     * two orders; keep y_l <= y_r against the last-ulp difference. */
+     * two orders; keep y_l <= y_r against the last-ulp difference. Only
+     * firings outside 0 <= lo <= hi put the ends far apart in this order,
+     * and then yr - yl may overflow: refused, never an infinite end. */
     if (yl > yr) {
         yl = yl + 0.5f * (yr - yl);
+        if (!km_finite(yl)) {
+            return IT2_E_RANGE;
+        }
         yr = yl;
     }
     out->y_l = yl;

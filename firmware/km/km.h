@@ -54,7 +54,9 @@ void km_order_init(km_idx_t *order, size_t n);
  * order: c sorted ascending through it (km_sort).
  * Returns IT2_OK; IT2_E_NOFIRE when every hi_i is zero; IT2_E_INVAL for
  * n out of range, a NULL pointer or an unknown algo; IT2_E_RANGE when an
- * input is NaN or infinite or the sums overflow float; IT2_E_NOCONV only
+ * input is NaN or infinite or the sums overflow float (firings outside
+ * 0 <= lo <= hi give some finite interval or RANGE, never an infinite
+ * end); IT2_E_NOCONV only
  * if KM or EKM hits KM_MAX_ITER, which n + 2 steps never reach unless the
  * build lowers it (EIASC takes at most n steps per end). On error *out is
  * left untouched. Accuracy: |y - y_exact| <= max(1e-5, 4 n FLT_EPSILON)

@@ -433,6 +433,21 @@ static void reports_range_when_the_sums_overflow(void **state)
                      IT2_E_RANGE);
 }
 
+/* Outside the contract (rule 1's lower firing above its upper) the two
+ * ends come out far apart in the wrong order, and their mean would
+ * overflow: refused, where it once returned -inf for both ends. */
+static void refuses_an_overflowing_end_from_firings_lo_above_hi(void **state)
+{
+    struct km_result r = { 7.0f, 7.0f, 0, 0 };
+    float c[2] = { -3e38f, 3e38f }, lo[2] = { 1e-6f, 0.1f },
+          hi[2] = { 1e-6f, 0.0f };
+    km_idx_t order[2] = { 0, 1 };
+
+    assert_int_equal(km_interval(km_algo_of(state), c, lo, hi, order, 2, &r),
+                     IT2_E_RANGE);
+    assert_true(r.y_l == 7.0f && r.y_r == 7.0f);
+}
+
 static void reports_range_for_a_nan_input(void **state)
 {
     struct km_result r;
@@ -531,6 +546,7 @@ int main(void)
         KM_TEST(leaves_the_result_untouched_on_error),
         KM_TEST(reports_range_when_the_sums_overflow),
         KM_TEST(reports_range_for_a_nan_input),
+        KM_TEST(refuses_an_overflowing_end_from_firings_lo_above_hi),
         KM_TEST(fired_is_km_interval_bit_for_bit),
         KM_TEST(fired_rejects_missing_sums),
         cmocka_unit_test(rejects_an_unknown_algorithm),
