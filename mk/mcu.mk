@@ -28,7 +28,8 @@ MCU_WHOLE_STACK_MAX := 1024
 
 # IT2FNN-Q alone; 81 rules, so the KM index is one byte; no policy
 # selection (its parameter copy is past the RAM budget).
-MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0
+MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
+              -DIT2_WITH_HELP_TEXT=0
 MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR)
 MCU_CFLAGS  := $(FW_STD) $(BOARD_CPU) $(MCU_DEFS) $(MCU_INC) \
                -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
