@@ -162,6 +162,14 @@ static void episode(int32_t index, int32_t steps, uint8_t eval, int goal)
     }
 }
 
+/* The first frame of the final evaluation, as episode `index`. */
+static void start_final_evaluation(int32_t index)
+{
+    struct hal_frame f = frame(index, 0, IT2_EVAL_FINAL);
+    struct hal_command c;
+    it2_app_step(&app, &f, &c);
+}
+
 static void test_the_final_evaluation_starts_from_the_best_periodic_one(void **state)
 {
     set_bias(1.0f);
@@ -171,9 +179,7 @@ static void test_the_final_evaluation_starts_from_the_best_periodic_one(void **s
     set_bias(3.0f);
     episode(2, 10, IT2_EVAL_PERIODIC, 0);
     set_bias(4.0f);
-    struct hal_frame f = frame(3, 0, IT2_EVAL_FINAL);
-    struct hal_command c;
-    it2_app_step(&app, &f, &c);
+    start_final_evaluation(3);
     assert_true(model_store.b[0] == 2.0f);
     assert_int_equal(app.select.episode, 1);
 }
@@ -184,9 +190,7 @@ static void test_without_selection_the_final_evaluation_keeps_the_last_parameter
     set_bias(1.0f);
     episode(0, 30, IT2_EVAL_PERIODIC, 1);
     set_bias(4.0f);
-    struct hal_frame f = frame(1, 0, IT2_EVAL_FINAL);
-    struct hal_command c;
-    it2_app_step(&app, &f, &c);
+    start_final_evaluation(1);
     assert_true(model_store.b[0] == 4.0f);
     assert_int_equal(app.select.have, 0);
 }
@@ -196,9 +200,7 @@ static void test_the_final_evaluation_keeps_the_last_parameters_when_none_reache
     set_bias(1.0f);
     episode(0, 30, IT2_EVAL_PERIODIC, 0);
     set_bias(4.0f);
-    struct hal_frame f = frame(1, 0, IT2_EVAL_FINAL);
-    struct hal_command c;
-    it2_app_step(&app, &f, &c);
+    start_final_evaluation(1);
     assert_true(model_store.b[0] == 4.0f);
 }
 
