@@ -205,6 +205,7 @@ int it2_app_step(struct it2_app *app, const struct hal_frame *f,
     if (!continues) {
         it2_agent_reset(&app->agent);
         it2_detour_reset(&app->detour, f->goal_dist_m);
+        it2_shield_reset(&app->shield);
     }
     float d_min = it2_scan_min(f->ranges_m, f->range_max_m);
     enum it2_outcome outcome = continues ? it2_frame_outcome(f) : IT2_OUTCOME_NONE;

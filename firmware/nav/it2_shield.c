@@ -19,10 +19,26 @@ void it2_shield_init(struct it2_shield *sh, const struct it2_shield_cfg *cfg)
     const float fan = (float)HAL_BEAM_FAN_DEG * IT2_SHIELD_DEG_TO_RAD;
     sh->cfg = *cfg;
     sh->vetoes = 0;
+    sh->turn_left = 0;
+    sh->turn_right = 0;
+    for (unsigned a = 1; a < IT2_N_OUT; a++) {
+        if (it2_shield_action_deg[a] > it2_shield_action_deg[sh->turn_left]) {
+            sh->turn_left = a;
+        }
+        if (it2_shield_action_deg[a] < it2_shield_action_deg[sh->turn_right]) {
+            sh->turn_right = a;
+        }
+    }
+    it2_shield_reset(sh);
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
         float a = -0.5f * fan + (float)i * fan / (float)(HAL_BEAMS - 1);
         it2_sincosf(a, &sh->beam_sin[i], &sh->beam_cos[i]);
     }
+}
+
+void it2_shield_reset(struct it2_shield *sh)
+{
+    sh->loiter = IT2_N_OUT;
 }
 
 /* The obstacle points the beams saw, in the robot frame. */
@@ -81,6 +97,21 @@ static float it2_shield_sweep2(const struct it2_shield_points *pts, float step_m
     return best;
 }
 
+/* The held loiter turn while it is still needed, else IT2_N_OUT (and
+ * none held): once `chosen` keeps the margin the policy drives again, and
+ * once the turn itself keeps it the usual choice resumes. */
+static unsigned it2_shield_loiter(struct it2_shield *sh, const struct it2_shield_points *pts,
+                                  float step_m, float keep2, unsigned chosen)
+{
+    unsigned turn = sh->loiter;
+    if (turn < IT2_N_OUT && it2_shield_sweep2(pts, step_m, chosen) < keep2 &&
+        it2_shield_sweep2(pts, step_m, turn) < keep2) {
+        return turn;
+    }
+    sh->loiter = IT2_N_OUT;
+    return IT2_N_OUT;
+}
+
 unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
                            float range_max, float speed, const float q[IT2_N_OUT],
                            unsigned chosen)
@@ -91,12 +122,18 @@ unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
     struct it2_shield_points pts;
     it2_shield_seen(sh, ranges, range_max, &pts);
     if (pts.n == 0u) {
+        sh->loiter = IT2_N_OUT;
         return chosen; /* nothing in sight */
     }
     const float keep = IT2_SHIELD_RADIUS_M + sh->cfg.margin_m;
     const float keep2 = keep * keep;
-    const float now2 = it2_shield_nearest2(&pts, 0.0f, 0.0f);
     const float step_m = speed * IT2_DT_S;
+    unsigned held = it2_shield_loiter(sh, &pts, step_m, keep2, chosen);
+    if (held < IT2_N_OUT) {
+        sh->vetoes += held != chosen;
+        return held;
+    }
+    const float now2 = it2_shield_nearest2(&pts, 0.0f, 0.0f);
     /* The chosen action's sweep first: nearly always it is admissible
      * (keeps the margin, or at least gets no nearer) and the others' sweeps,
      * four fifths of the work, are never needed. */
@@ -108,16 +145,18 @@ unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
         sweep2[a] = a == chosen ? chosen2 : it2_shield_sweep2(&pts, step_m, a);
     }
-    unsigned best = IT2_N_OUT, safest = 0;
+    unsigned best = IT2_N_OUT;
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
         int ok = sweep2[a] >= keep2 || sweep2[a] >= now2;
         if (ok && (best == IT2_N_OUT || q[a] > q[best])) {
             best = a;
         }
-        if (sweep2[a] > sweep2[safest]) {
-            safest = a;
-        }
     }
     sh->vetoes++;
-    return best < IT2_N_OUT ? best : safest;
+    if (best == IT2_N_OUT) {
+        best = sweep2[sh->turn_left] >= sweep2[sh->turn_right] ? sh->turn_left
+                                                                : sh->turn_right;
+        sh->loiter = best;
+    }
+    return best;
 }

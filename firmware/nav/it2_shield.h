@@ -4,9 +4,17 @@
  * heading change at the speed the speed law allows) and its clearance to
  * every obstacle point the beams report. An action that would bring the
  * disc nearer than margin_m to one of them, and nearer than it already is,
- * is vetoed; then the admissible action of highest Q is taken, or, with
- * none admissible, the one that keeps the most clearance. The policy still
- * ranks; the shield only removes what the sensors say would hit.
+ * is vetoed; then the admissible action of highest Q is taken. The policy
+ * still ranks; the shield only removes what the sensors say would hit.
+ *
+ * With no action admissible the robot loiters. It cannot stop or back up,
+ * but near obstacles the speed law makes it slow enough to turn almost in
+ * place (at the sharpest turn its centre stays within 0.15 d_min), so it
+ * takes the sharpest turn to the side with more clearance and keeps turning
+ * until an action keeps the margin again. Taking instead the one move of
+ * most clearance, again and again, lets a robot that only goes forward
+ * creep into a pocket narrower than itself that its beams see through
+ * (docs/results.md, "Safety shield").
  *
  * The beams see points only: an obstacle edge between two beams can hide
  * from it, which the margin covers for beams 12.9 deg apart at the ranges
@@ -29,14 +37,21 @@ struct it2_shield {
     struct it2_shield_cfg cfg;
     float beam_cos[HAL_BEAMS];  /* beam directions in the robot frame, */
     float beam_sin[HAL_BEAMS];  /* x forward, y left                   */
+    unsigned turn_left;         /* the sharpest turns of IT2_ACTION_DEG */
+    unsigned turn_right;
+    unsigned loiter;            /* the turn being held, IT2_N_OUT: none */
     uint32_t vetoes;            /* actions replaced so far */
 };
 
 void it2_shield_init(struct it2_shield *sh, const struct it2_shield_cfg *cfg);
 
+/* A fresh start (new episode, or frames that do not follow): no turn held. */
+void it2_shield_reset(struct it2_shield *sh);
+
 /* The action to drive: `chosen` (0..IT2_N_OUT-1, the order of
  * IT2_ACTION_DEG) when it is admissible or the shield is off, else the
- * admissible action of highest q, else the one with the most clearance.
+ * admissible action of highest q, else the loiter turn (above), held until
+ * `chosen` keeps the margin or the turn itself does.
  * ranges: the frame's beams, metres from the centre; range_max: D; speed:
  * the speed law's v for this frame, m/s. Counts a replacement in vetoes. */
 unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],

@@ -111,24 +111,68 @@ static void test_inside_the_margin_only_moves_that_close_in_are_vetoed(void **st
     assert_int_not_equal(it2_shield_filter(&sh, r, D, 1.0f, q_flat, RIGHT30), RIGHT30);
 }
 
-/* A wall across the front at 0.25 m: every move closes in; the one that
- * keeps the most clearance is a full turn. */
-static void test_with_nothing_admissible_the_safest_move_is_taken(void **state)
+/* A wall x = wall_x across the front, turned by tilt_deg (positive: its
+ * right end nearer). */
+static void wall_ahead(float r[HAL_BEAMS], double wall_x, double tilt_deg)
+{
+    open_space(r);
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        double a = (-90.0 + i * 180.0 / (HAL_BEAMS - 1)) * DEG;
+        double c = cos(a + tilt_deg * DEG);
+        if (c > 0.1) {
+            r[i] = (float)(wall_x * cos(tilt_deg * DEG) / c);
+        }
+    }
+}
+
+/* A wall across the front at 0.25 m, its right end farther: every move
+ * closes in, so the robot loiters: the sharpest turn, to the right. */
+static void test_with_nothing_admissible_it_turns_sharply_to_the_side_with_more_room(void **state)
 {
     (void)state;
     struct it2_shield sh = shield(0.1f);
     float r[HAL_BEAMS];
-    open_space(r);
-    for (int i = 0; i < HAL_BEAMS; i++) {
-        double a = (-90.0 + i * 180.0 / (HAL_BEAMS - 1)) * DEG;
-        if (cos(a) > 0.1) {
-            r[i] = (float)(0.25 / cos(a)); /* the wall x = 0.25 */
-        }
-    }
+    wall_ahead(r, 0.25, -20.0);
     const float q[IT2_N_OUT] = { 0.0f, 0.0f, 9.0f, 0.0f, 0.0f };
-    unsigned a = it2_shield_filter(&sh, r, D, 0.5f, q, STRAIGHT);
-    assert_true(a == LEFT30 || a == RIGHT30);
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q, STRAIGHT), RIGHT30);
     assert_int_equal(sh.vetoes, 1);
+    wall_ahead(r, 0.25, 20.0);
+    it2_shield_reset(&sh);
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q, STRAIGHT), LEFT30);
+}
+
+/* Once loitering, a move that merely gets no nearer is not enough to end
+ * it: only the chosen action keeping the margin is. The point abeam on the
+ * right at 0.25 m leaves STRAIGHT admissible by "no nearer" alone. */
+static void test_the_loiter_turn_is_held_until_the_chosen_move_keeps_the_margin(void **state)
+{
+    (void)state;
+    struct it2_shield sh = shield(0.1f);
+    float r[HAL_BEAMS];
+    wall_ahead(r, 0.25, -20.0);
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q_flat, STRAIGHT), RIGHT30);
+    open_space(r);
+    r[0] = 0.25f;
+    r[1] = 0.26f;
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q_flat, STRAIGHT), RIGHT30);
+    assert_int_equal(sh.vetoes, 2);
+    open_space(r);
+    r[7] = 1.0f;
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q_flat, STRAIGHT), STRAIGHT);
+    assert_int_equal(sh.loiter, IT2_N_OUT);
+}
+
+static void test_a_reset_drops_the_held_turn(void **state)
+{
+    (void)state;
+    struct it2_shield sh = shield(0.1f);
+    float r[HAL_BEAMS];
+    wall_ahead(r, 0.25, -20.0);
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q_flat, STRAIGHT), RIGHT30);
+    it2_shield_reset(&sh);
+    open_space(r);
+    r[0] = 0.25f;
+    assert_int_equal(it2_shield_filter(&sh, r, D, 0.5f, q_flat, STRAIGHT), STRAIGHT);
 }
 
 static void test_beams_that_saw_nothing_are_no_obstacle(void **state)
@@ -150,7 +194,9 @@ int main(void)
         cmocka_unit_test(test_a_move_that_keeps_the_margin_passes),
         cmocka_unit_test(test_a_slower_robot_may_turn_where_a_fast_one_may_not),
         cmocka_unit_test(test_inside_the_margin_only_moves_that_close_in_are_vetoed),
-        cmocka_unit_test(test_with_nothing_admissible_the_safest_move_is_taken),
+        cmocka_unit_test(test_with_nothing_admissible_it_turns_sharply_to_the_side_with_more_room),
+        cmocka_unit_test(test_the_loiter_turn_is_held_until_the_chosen_move_keeps_the_margin),
+        cmocka_unit_test(test_a_reset_drops_the_held_turn),
         cmocka_unit_test(test_beams_that_saw_nothing_are_no_obstacle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
