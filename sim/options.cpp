@@ -1,10 +1,14 @@
 #include "options.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -12,67 +16,246 @@ namespace it2sim {
 
 namespace {
 
-const char kUsage[] =
-    "usage: it2sim --map FILE [--lcm URL] [--episodes N] [--seed S] [--noise F]\n"
-    "              [--actuator-noise F] [--dropout P] [--max-steps N] [--realtime] [--peer-timeout S] [--out FILE] [--quiet]\n"
-    "              [--range-origin surface|centre] [--eval-every K]\n"
+// What an option takes on the command line.
+enum class Kind {
+    flag,     // nothing: sets a bool
+    text,     // any word
+    integer,  // an integer in [lo, hi]
+    real,     // a finite number in [lo, hi]
+    choice,   // one of two words: the bool is set by the second, cleared by the first
+    action,   // nothing: does something, then it2sim exits 0
+};
+
+// Which options a tool hands on, and where the synopsis shows them.
+enum class Group {
+    required,  // in the synopsis unbracketed, checked after parsing
+    setting,   // where it2sim talks or writes, or what tools set themselves (--seed)
+    run,       // changes a run: listed by --list-options for tools to hand on
+    mode,      // what it2sim does instead of a run: not in the first synopsis line
+};
+
+// Where an option's value goes: one member of Options, or an action. The
+// constructor for the member's type fills in its pointer; they convert
+// implicitly, so a row names just the member (&Options::noise).
+struct Target {
+    constexpr Target(bool Options::*m) : flag(m) {}
+    constexpr Target(bool Options::*m, const char* off_word, const char* on_word)
+        : flag(m), off(off_word), on(on_word)
+    {
+    }
+    constexpr Target(std::string Options::*m) : text(m) {}
+    constexpr Target(int Options::*m) : count(m) {}
+    constexpr Target(uint64_t Options::*m) : wide(m) {}
+    constexpr Target(double Options::*m) : real(m) {}
+    constexpr Target(void (*f)()) : action(f) {}
+
+    bool Options::*flag = nullptr;
+    const char* off = nullptr;  // choice: the two words
+    const char* on = nullptr;
+    std::string Options::*text = nullptr;
+    int Options::*count = nullptr;
+    uint64_t Options::*wide = nullptr;
+    double Options::*real = nullptr;
+    void (*action)() = nullptr;
+};
+
+struct OptionSpec {
+    const char* name;     // without the leading "--"
+    const char* metavar;  // nullptr: takes no value
+    Kind kind;
+    Target to;
+    Group group;
+    const char* help;     // one line of --help (wrapped), and --list-options' "help"
+    // integer, real: the error line's "--NAME needs <needs>, got: V", and
+    // the values accepted (integers compare as double: exact below 2^53).
+    const char* needs = nullptr;
+    double lo = 0.0;
+    double hi = 0.0;
+};
+
+void print_usage();
+void list_options();
+
+// Every option of it2sim, in the order of --help; the run options in the
+// order --list-options has always given them.
+constexpr OptionSpec kOptions[] = {
+    {"map", "FILE", Kind::text, &Options::map_path, Group::required, "map (JSON)"},
+    {"lcm", "URL", Kind::text, &Options::lcm_url, Group::setting,
+     "LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)"},
+    {"episodes", "N", Kind::integer, &Options::episodes, Group::setting,
+     "training episodes, >= 0 (default 100)", "an integer 0..1000000", 0, 1000000},
+    {"seed", "S", Kind::integer, &Options::seed, Group::setting,
+     "seed of the noise, dropout and actuator streams (default 1)", "a non-negative integer",
+     0, static_cast<double>(INT64_MAX)},
+    {"noise", "F", Kind::real, &Options::noise, Group::run,
+     "multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)",
+     "a fraction 0 <= F < 1", 0.0, 0.999},
+    {"actuator-noise", "F", Kind::real, &Options::actuator_noise, Group::run,
+     "each wheel's speed times its own factor uniform in 1+-F, 0 <= F < 1 (default 0)",
+     "a fraction 0 <= F < 1", 0.0, 0.999},
+    {"dropout", "P", Kind::real, &Options::dropout, Group::run,
+     "each beam reads D (nothing seen) with probability P, 0 <= P <= 1 (default 0)",
+     "a probability 0 <= P <= 1", 0.0, 1.0},
+    {"range-origin", "O", Kind::choice, {&Options::range_from_centre, "surface", "centre"},
+     Group::run, "ranges measured from the robot's centre (default) or its surface"},
+    {"max-steps", "N", Kind::integer, &Options::max_steps, Group::run,
+     "steps per episode before a timeout (default 2000)", "an integer >= 1", 1, 100000000},
+    {"peer-timeout", "S", Kind::real, &Options::peer_timeout_s, Group::run,
+     "give up after S s without a motor command (default 5)", "seconds > 0", 0.01, 86400.0},
+    {"realtime", nullptr, Kind::flag, &Options::realtime, Group::run,
+     "pace one step per 0.1 s of wall time"},
+    {"eval-every", "K", Kind::integer, &Options::eval_every, Group::run,
+     "a greedy evaluation episode after every K-th training episode; 0: none (default 0)",
+     "an integer 0..1000000", 0, 1000000},
+    {"out", "FILE", Kind::text, &Options::out_path, Group::setting,
+     "write the run's results as JSON"},
+    {"quiet", nullptr, Kind::flag, &Options::quiet, Group::setting, "no progress lines on stdout"},
+    {"check", nullptr, Kind::flag, &Options::check, Group::mode, "only load and check the map"},
+    {"print-config", nullptr, Kind::flag, &Options::print_config, Group::mode,
+     "check the map, print the settings a run would use (JSON)"},
+    {"list-options", nullptr, Kind::action, list_options, Group::mode,
+     "the options that change a run, as JSON (for tools)"},
+};
+
+// A row's kind names the member its target fills in, and it takes a value
+// (a metavar) unless it is a switch or an action.
+constexpr bool row_is_whole(const OptionSpec& o)
+{
+    const bool takes_value = o.kind != Kind::flag && o.kind != Kind::action;
+    if ((o.metavar != nullptr) != takes_value) {
+        return false;
+    }
+    if (o.group == Group::required && o.kind != Kind::text) {
+        return false;  // parse_options checks a required option by its text
+    }
+    switch (o.kind) {
+    case Kind::flag:
+        return o.to.flag && !o.to.on;
+    case Kind::choice:
+        return o.to.flag && o.to.off && o.to.on;
+    case Kind::text:
+        return o.to.text;
+    case Kind::integer:
+        return (o.to.count || o.to.wide) && o.needs && o.lo <= o.hi;
+    case Kind::real:
+        return o.to.real && o.needs && o.lo <= o.hi;
+    case Kind::action:
+        return o.to.action;
+    }
+    return false;
+}
+
+constexpr bool table_is_whole()
+{
+    for (const OptionSpec& o : kOptions) {
+        if (!row_is_whole(o)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+static_assert(table_is_whole(), "an option of kOptions does not match its member or metavar");
+
+// The usage beyond the first synopsis line and the option lines.
+const char kModes[] =
     "       it2sim --map FILE --check\n"
-    "       it2sim --map FILE --print-config [options]\n"
-    "\n"
+    "       it2sim --map FILE --print-config [options]\n";
+const char kDescription[] =
     "Box2D simulator for it2nav, in lockstep with a controller over LCM: N training\n"
     "episodes, then one greedy evaluation episode (and, with --eval-every K, one\n"
-    "after every K-th training episode). See docs/simulator.md.\n"
-    "\n"
-    "  --map FILE        map (JSON)\n"
-    "  --lcm URL         LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's)\n"
-    "  --episodes N      training episodes, >= 0 (default 100)\n"
-    "  --seed S          seed of the noise, dropout and actuator streams (default 1)\n"
-    "  --noise F         multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)\n"
-    "  --actuator-noise F  each wheel's speed times its own factor uniform in 1+-F,\n"
-    "                    0 <= F < 1 (default 0)\n"
-    "  --dropout P       each beam reads D (nothing seen) with probability P, 0 <= P <= 1\n"
-    "                    (default 0)\n"
-    "  --range-origin O  ranges measured from the robot's centre (default) or its surface\n"
-    "  --max-steps N     steps per episode before a timeout (default 2000)\n"
-    "  --eval-every K    a greedy evaluation episode after every K-th training episode;\n"
-    "                    0: none (default 0)\n"
-    "  --realtime        pace one step per 0.1 s of wall time\n"
-    "  --peer-timeout S  give up after S s without a motor command (default 5)\n"
-    "  --out FILE        write the run's results as JSON\n"
-    "  --quiet           no progress lines on stdout\n"
-    "  --check           only load and check the map\n"
-    "  --print-config    check the map, print the settings a run would use (JSON)\n"
-    "  --list-options    the options that change a run, as JSON (for tools)\n"
-    "\n"
+    "after every K-th training episode). See docs/simulator.md.\n";
+const char kExitStatus[] =
     "Exit status: 0 done, 1 runtime failure, 2 bad usage or bad map, 3 controller silent.\n";
 
-// The options that change a run (not where it talks or writes), for tools
-// that pass them on: tools/experiment asks `it2sim --list-options`.
-struct RunOption {
-    const char* name;
-    const char* metavar;  // nullptr: a switch
-    const char* help;
-};
+const std::size_t kWidth = 88;       // columns of --help
+const std::size_t kHelpColumn = 20;  // where an option's help starts
 
-const RunOption kRunOptions[] = {
-    {"noise", "F", "multiplicative range noise, uniform in +-F, 0 <= F < 1 (default 0)"},
-    {"actuator-noise", "F",
-     "each wheel's speed times its own factor uniform in 1+-F, 0 <= F < 1 (default 0)"},
-    {"dropout", "P", "each beam reads D (nothing seen) with probability P, 0 <= P <= 1 (default 0)"},
-    {"range-origin", "O", "ranges measured from the robot's centre (default) or its surface"},
-    {"max-steps", "N", "steps per episode before a timeout (default 2000)"},
-    {"peer-timeout", "S", "give up after S s without a motor command (default 5)"},
-    {"realtime", nullptr, "pace one step per 0.1 s of wall time"},
-    {"eval-every", "K",
-     "a greedy evaluation episode after every K-th training episode; 0: none (default 0)"},
-};
+std::string spelled(const OptionSpec& o)
+{
+    std::string s = std::string("--") + o.name;
+    if (o.metavar) {
+        s += std::string(" ") + o.metavar;
+    }
+    return s;
+}
 
+// The words of text; an operator (a word without a letter or digit, such
+// as <=) stays on one line with the words either side, so bounds read
+// whole, and so does a label ("0:") with the word after it.
+std::vector<std::string> words_of(const char* text)
+{
+    std::vector<std::string> words;
+    std::istringstream in(text);
+    bool glue = false;
+    for (std::string w; in >> w;) {
+        const bool op = std::none_of(w.begin(), w.end(),
+                                     [](unsigned char c) { return std::isalnum(c) != 0; });
+        if ((op || glue) && !words.empty()) {
+            words.back() += " " + w;
+        } else {
+            words.push_back(w);
+        }
+        glue = op || w.back() == ':';
+    }
+    return words;
+}
+
+// Appends each word to out's last line after a space, or, where it would
+// pass kWidth, on a new line indented by `indent`; then ends the line.
+void wrap(std::string* out, const std::vector<std::string>& words, std::size_t indent)
+{
+    std::size_t col = out->size() - (out->rfind('\n') + 1);  // npos + 1 wraps to 0
+    for (const std::string& w : words) {
+        if (col > indent && col + 1 + w.size() > kWidth) {
+            *out += "\n" + std::string(indent, ' ');
+            col = indent;
+        } else {
+            *out += ' ';
+            ++col;
+        }
+        *out += w;
+        col += w.size();
+    }
+    *out += '\n';
+}
+
+void print_usage()
+{
+    std::string text = "usage: it2sim";
+    std::vector<std::string> synopsis;
+    for (const OptionSpec& o : kOptions) {
+        if (o.group == Group::required) {
+            synopsis.push_back(spelled(o));
+        } else if (o.kind == Kind::choice) {
+            synopsis.push_back(std::string("[--") + o.name + " " + o.to.off + "|" + o.to.on + "]");
+        } else if (o.group != Group::mode) {
+            synopsis.push_back("[" + spelled(o) + "]");
+        }
+    }
+    wrap(&text, synopsis, std::strlen("usage: it2sim "));
+    text += std::string(kModes) + "\n" + kDescription + "\n";
+    for (const OptionSpec& o : kOptions) {
+        // The help in its column, or two spaces after a long option.
+        std::string line = "  " + spelled(o);
+        line.resize(std::max(line.size() + 1, kHelpColumn - 1), ' ');
+        text += line;
+        wrap(&text, words_of(o.help), kHelpColumn);
+    }
+    text += std::string("\n") + kExitStatus;
+    std::fputs(text.c_str(), stdout);
+}
+
+// For tools that hand the run options on: tools/experiment asks
+// `it2sim --list-options`.
 void list_options()
 {
     nlohmann::json list = nlohmann::json::array();
-    for (const RunOption& o : kRunOptions) {
-        list.push_back({{"name", o.name}, {"metavar", o.metavar ? o.metavar : ""},
-                        {"takes_value", o.metavar != nullptr}, {"help", o.help}});
+    for (const OptionSpec& o : kOptions) {
+        if (o.group == Group::run) {
+            list.push_back({{"name", o.name}, {"metavar", o.metavar ? o.metavar : ""},
+                            {"takes_value", o.metavar != nullptr}, {"help", o.help}});
+        }
     }
     std::printf("%s\n", list.dump().c_str());
 }
@@ -96,16 +279,85 @@ bool parse_double(const char* s, double lo, double hi, double* out)
     return true;
 }
 
-bool parse_long(const char* s, long long lo, long long hi, long long* out)
+bool parse_long(const char* s, double lo, double hi, long long* out)
 {
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(s, &end, 10);
-    if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
+    if (errno != 0 || end == s || *end != '\0' || static_cast<double>(v) < lo ||
+        static_cast<double>(v) > hi) {
         return false;
     }
     *out = v;
     return true;
+}
+
+const OptionSpec* find_option(const char* arg)
+{
+    if (std::strncmp(arg, "--", 2) != 0) {
+        return nullptr;
+    }
+    for (const OptionSpec& o : kOptions) {
+        if (std::strcmp(arg + 2, o.name) == 0) {
+            return &o;
+        }
+    }
+    return nullptr;
+}
+
+// Stores the value v of option o in opt; false if v is missing or refused.
+bool set_value(const OptionSpec& o, const char* v, Options* opt)
+{
+    if (!v) {
+        return false;
+    }
+    const Target& to = o.to;
+    switch (o.kind) {
+    case Kind::text:
+        opt->*to.text = v;
+        return true;
+    case Kind::integer: {
+        long long n = 0;
+        if (!parse_long(v, o.lo, o.hi, &n)) {
+            return false;
+        }
+        if (to.count) {
+            opt->*to.count = static_cast<int>(n);
+        } else {
+            opt->*to.wide = static_cast<uint64_t>(n);
+        }
+        return true;
+    }
+    case Kind::real:
+        return parse_double(v, o.lo, o.hi, &(opt->*to.real));
+    case Kind::choice:
+        if (std::strcmp(v, to.on) != 0 && std::strcmp(v, to.off) != 0) {
+            return false;
+        }
+        opt->*to.flag = std::strcmp(v, to.on) == 0;
+        return true;
+    case Kind::flag:
+    case Kind::action:
+        break;
+    }
+    return false;
+}
+
+int value_error(const OptionSpec& o, const char* v)
+{
+    const std::string name = std::string("--") + o.name;
+    if (o.kind == Kind::text) {
+        return usage_error("missing value after", name.c_str());
+    }
+    std::string what = name + " needs ";
+    if (o.kind == Kind::choice) {
+        what += std::string(o.to.off) + " or " + o.to.on;
+    } else {
+        what += o.needs;
+    }
+    // A choice reads an empty word as none given.
+    const bool none = !v || (o.kind == Kind::choice && *v == '\0');
+    return usage_error((what + ", got").c_str(), none ? "nothing" : v);
 }
 
 }  // namespace
@@ -114,106 +366,31 @@ int parse_options(int argc, char** argv, Options* opt)
 {
     for (int i = 1; i < argc; ++i) {
         const char* a = argv[i];
-        auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-        auto take_string = [&](std::string* dst) {
-            const char* v = value();
-            if (v) {
-                *dst = v;
-            }
-            return v != nullptr;
-        };
-        long long n = 0;
-        double d = 0.0;
         if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
-            std::fputs(kUsage, stdout);
+            print_usage();
             return 0;
-        } else if (std::strcmp(a, "--list-options") == 0) {
-            list_options();
-            return 0;
-        } else if (std::strcmp(a, "--realtime") == 0) {
-            opt->realtime = true;
-        } else if (std::strcmp(a, "--quiet") == 0) {
-            opt->quiet = true;
-        } else if (std::strcmp(a, "--check") == 0) {
-            opt->check = true;
-        } else if (std::strcmp(a, "--print-config") == 0) {
-            opt->print_config = true;
-        } else if (std::strcmp(a, "--map") == 0) {
-            if (!take_string(&opt->map_path)) {
-                return usage_error("missing value after", a);
-            }
-        } else if (std::strcmp(a, "--lcm") == 0) {
-            if (!take_string(&opt->lcm_url)) {
-                return usage_error("missing value after", a);
-            }
-        } else if (std::strcmp(a, "--out") == 0) {
-            if (!take_string(&opt->out_path)) {
-                return usage_error("missing value after", a);
-            }
-        } else if (std::strcmp(a, "--episodes") == 0) {
-            const char* v = value();
-            if (!v || !parse_long(v, 0, 1000000, &n)) {
-                return usage_error("--episodes needs an integer 0..1000000, got", v ? v : "nothing");
-            }
-            opt->episodes = static_cast<int>(n);
-        } else if (std::strcmp(a, "--max-steps") == 0) {
-            const char* v = value();
-            if (!v || !parse_long(v, 1, 100000000, &n)) {
-                return usage_error("--max-steps needs an integer >= 1, got", v ? v : "nothing");
-            }
-            opt->max_steps = static_cast<int>(n);
-        } else if (std::strcmp(a, "--eval-every") == 0) {
-            const char* v = value();
-            if (!v || !parse_long(v, 0, 1000000, &n)) {
-                return usage_error("--eval-every needs an integer 0..1000000, got",
-                                   v ? v : "nothing");
-            }
-            opt->eval_every = static_cast<int>(n);
-        } else if (std::strcmp(a, "--seed") == 0) {
-            const char* v = value();
-            if (!v || !parse_long(v, 0, INT64_MAX, &n)) {
-                return usage_error("--seed needs a non-negative integer, got", v ? v : "nothing");
-            }
-            opt->seed = static_cast<uint64_t>(n);
-        } else if (std::strcmp(a, "--noise") == 0) {
-            const char* v = value();
-            if (!v || !parse_double(v, 0.0, 0.999, &d)) {
-                return usage_error("--noise needs a fraction 0 <= F < 1, got", v ? v : "nothing");
-            }
-            opt->noise = d;
-        } else if (std::strcmp(a, "--actuator-noise") == 0) {
-            const char* v = value();
-            if (!v || !parse_double(v, 0.0, 0.999, &d)) {
-                return usage_error("--actuator-noise needs a fraction 0 <= F < 1, got",
-                                   v ? v : "nothing");
-            }
-            opt->actuator_noise = d;
-        } else if (std::strcmp(a, "--dropout") == 0) {
-            const char* v = value();
-            if (!v || !parse_double(v, 0.0, 1.0, &d)) {
-                return usage_error("--dropout needs a probability 0 <= P <= 1, got",
-                                   v ? v : "nothing");
-            }
-            opt->dropout = d;
-        } else if (std::strcmp(a, "--range-origin") == 0) {
-            std::string o;
-            if (!take_string(&o) || (o != "surface" && o != "centre")) {
-                return usage_error("--range-origin needs surface or centre, got",
-                                   o.empty() ? "nothing" : o.c_str());
-            }
-            opt->range_from_centre = o == "centre";
-        } else if (std::strcmp(a, "--peer-timeout") == 0) {
-            const char* v = value();
-            if (!v || !parse_double(v, 0.01, 86400.0, &d)) {
-                return usage_error("--peer-timeout needs seconds > 0, got", v ? v : "nothing");
-            }
-            opt->peer_timeout_s = d;
-        } else {
+        }
+        const OptionSpec* o = find_option(a);
+        if (!o) {
             return usage_error("unknown argument", a);
         }
+        if (o->kind == Kind::action) {
+            o->to.action();
+            return 0;
+        }
+        if (o->kind == Kind::flag) {
+            opt->*o->to.flag = true;
+            continue;
+        }
+        const char* v = i + 1 < argc ? argv[++i] : nullptr;
+        if (!set_value(*o, v, opt)) {
+            return value_error(*o, v);
+        }
     }
-    if (opt->map_path.empty()) {
-        return usage_error("--map FILE is required", nullptr);
+    for (const OptionSpec& o : kOptions) {
+        if (o.group == Group::required && (opt->*o.to.text).empty()) {
+            return usage_error((spelled(o) + " is required").c_str(), nullptr);
+        }
     }
     return -1;
 }
