@@ -97,21 +97,6 @@ static float it2_shield_sweep2(const struct it2_shield_points *pts, float step_m
     return best;
 }
 
-/* The held loiter turn while it is still needed, else IT2_N_OUT (and
- * none held): once `chosen` keeps the margin the policy drives again, and
- * once the turn itself keeps it the usual choice resumes. */
-static unsigned it2_shield_loiter(struct it2_shield *sh, const struct it2_shield_points *pts,
-                                  float step_m, float keep2, unsigned chosen)
-{
-    unsigned turn = sh->loiter;
-    if (turn < IT2_N_OUT && it2_shield_sweep2(pts, step_m, chosen) < keep2 &&
-        it2_shield_sweep2(pts, step_m, turn) < keep2) {
-        return turn;
-    }
-    sh->loiter = IT2_N_OUT;
-    return IT2_N_OUT;
-}
-
 unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
                            float range_max, float speed, const float q[IT2_N_OUT],
                            unsigned chosen)
@@ -128,16 +113,20 @@ unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
     const float keep = IT2_SHIELD_RADIUS_M + sh->cfg.margin_m;
     const float keep2 = keep * keep;
     const float step_m = speed * IT2_DT_S;
-    unsigned held = it2_shield_loiter(sh, &pts, step_m, keep2, chosen);
-    if (held < IT2_N_OUT) {
-        sh->vetoes += held != chosen;
-        return held;
-    }
-    const float now2 = it2_shield_nearest2(&pts, 0.0f, 0.0f);
     /* The chosen action's sweep first: nearly always it is admissible
      * (keeps the margin, or at least gets no nearer) and the others' sweeps,
      * four fifths of the work, are never needed. */
     const float chosen2 = it2_shield_sweep2(&pts, step_m, chosen);
+    /* A held loiter turn goes on until `chosen` keeps the margin (the
+     * policy drives again) or the turn itself does (the usual choice
+     * resumes). */
+    if (sh->loiter < IT2_N_OUT && chosen2 < keep2 &&
+        it2_shield_sweep2(&pts, step_m, sh->loiter) < keep2) {
+        sh->vetoes += sh->loiter != chosen;
+        return sh->loiter;
+    }
+    sh->loiter = IT2_N_OUT;
+    const float now2 = it2_shield_nearest2(&pts, 0.0f, 0.0f);
     if (chosen2 >= keep2 || chosen2 >= now2) {
         return chosen;
     }
