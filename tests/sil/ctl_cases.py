@@ -367,14 +367,19 @@ def test_same_seed_same_result_bytes_for_every_algorithm():
             assert ra == rb, algo
 
 
-def u_trap_run(out, *extra):
-    """10 training episodes on the U-trap, seed 1, then the greedy run."""
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "u-trap.json"),
-                        "--algo", "it2fnn-q", "--episodes", "10", "--seed", "1",
+def detour_map_run(out, map_name, seed, timeout, *extra):
+    """10 training episodes of IT2FNN-Q on maps/<map_name>.json, then the
+    greedy run."""
+    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
+                        "--algo", "it2fnn-q", "--episodes", "10", "--seed", str(seed),
                         "--out", out, "--quiet", *extra],
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, timeout=timeout)
     assert p.returncode == 0, p.stderr
     return json.load(open(os.path.join(out, "result.json")))
+
+
+def u_trap_run(out, *extra):
+    return detour_map_run(out, "u-trap", 1, 120, *extra)
 
 
 @case
@@ -398,13 +403,7 @@ def test_the_detour_option_takes_the_greedy_robot_out_of_the_u_trap():
 
 
 def narrow_gap_run(out, *extra):
-    """10 training episodes on the narrow gap, seed 3, then the greedy run."""
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "narrow-gap.json"),
-                        "--algo", "it2fnn-q", "--episodes", "10", "--seed", "3",
-                        "--out", out, "--quiet", *extra],
-                       capture_output=True, text=True, timeout=180)
-    assert p.returncode == 0, p.stderr
-    return json.load(open(os.path.join(out, "result.json")))
+    return detour_map_run(out, "narrow-gap", 3, 180, *extra)
 
 
 @case
