@@ -26,7 +26,7 @@ def main():
     p.add_argument("--episodes", type=int, default=10)
     p.add_argument("--max-steps", type=int, default=2000)
     p.add_argument("--port", type=int,
-                   default=20000 + int.from_bytes(os.urandom(2), "little") % 40000)
+                   default=20000 + int.from_bytes(os.urandom(2), "little") % 12700)
     a = p.parse_args()
 
     url = "udpm://239.255.76.67:%d?ttl=0" % a.port

@@ -14,9 +14,11 @@ CASES = []
 case = cmocka_runner.collector(CASES)
 # A fresh block of ports per run: two runs of this suite at once (two
 # engineers' `make test`) must not hear each other, and LCM's multicast
-# sockets are told apart by port alone. IT2_SIL_PORT fixes the base.
+# sockets are told apart by port alone. IT2_SIL_PORT fixes the base. The
+# blocks stay below Linux's ephemeral ports (32768 up), which any process's
+# socket may hold and so fail LCM's bind ("Address already in use").
 PORT_BASE = int(os.environ.get("IT2_SIL_PORT") or
-                20000 + int.from_bytes(os.urandom(2), "little") % 400 * 100)
+                20000 + int.from_bytes(os.urandom(2), "little") % 127 * 100)
 _ports = iter(range(PORT_BASE, PORT_BASE + 100))
 _port_lock = threading.Lock()
 
