@@ -155,6 +155,7 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
             it2_agent_override(&app->agent, safe);
             a = safe;
         }
+        it2_detour_drove(&app->detour, a, it2_speed(d_min, f->range_max_m) * IT2_DT_S);
         struct it2_wheels w = it2_drive(a, d_min, f->range_max_m);
         cmd->left_mps = w.left_mps;
         cmd->right_mps = w.right_mps;

@@ -1,4 +1,4 @@
-/* Float32 exp and tanh, so every target computes the same bits.
+/* Float32 exp, tanh and sqrt, so every target computes the same bits.
  * exp: Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2, then a degree-7
  * Taylor polynomial (truncation error < 6e-9 relative, below float's ulp). */
 #include "common/it2_math.h"
@@ -112,4 +112,20 @@ void it2_sincosf(float x, float *s, float *c)
     pc = pc * -x2 + 1.0f;
     *s = x * ps;
     *c = pc;
+}
+
+float it2_sqrtf(float x)
+{
+    if (!(x >= 1.17549435e-38f && x <= 3.40282347e38f)) {
+        return x;
+    }
+    uint32_t u;
+    memcpy(&u, &x, sizeof u);
+    u = 0x1fbd1df5u + (u >> 1); /* halves the exponent: within 4 % of the root */
+    float y;
+    memcpy(&y, &u, sizeof y);
+    for (unsigned k = 0; k < 3u; k++) {
+        y = 0.5f * (y + x / y);
+    }
+    return y;
 }

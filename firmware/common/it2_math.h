@@ -16,6 +16,11 @@ float it2_tanhf(float x);
  * the actions, not a general sine. */
 void it2_sincosf(float x, float *s, float *c);
 
+/* The square root of x for normal x > 0 (Newton's iteration from an
+ * exponent-halving guess), within 1 ulp; x itself for 0, +inf, NaN,
+ * negative or subnormal x (the callers pass sums of squares of metres). */
+float it2_sqrtf(float x);
+
 /* 1 if x is neither infinite nor NaN, else 0. */
 int it2_isfinite(float x);
 

@@ -1,6 +1,7 @@
 #include "nav/it2_detour.h"
 
 #include "common/it2_math.h"
+#include "robot/it2_drive.h"
 
 /* Indices into IT2_ACTION_DEG {+30, +15, 0, -15, -30}: turn towards the
  * side s = +1 (left) by TURN(s, 2) (30 deg) or TURN(s, 1) (15 deg). */
@@ -21,25 +22,55 @@
 
 static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
 
+/* The gap rule's beams: the frame's, and one just beyond each end of the
+ * fan (entries 0 and HAL_BEAMS + 1) standing for an edge point met there
+ * earlier (IT2_DETOUR_BEHIND_*). */
+#define IT2_DETOUR_SCAN (HAL_BEAMS + 2u)
+#define IT2_DETOUR_SPACING_RAD \
+    ((float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1))
+/* its cosine, to the a^6 term (a = 0.22 rad: within 2e-10), folded by the
+ * compiler */
+#define IT2_DETOUR_SPACING_A2 (IT2_DETOUR_SPACING_RAD * IT2_DETOUR_SPACING_RAD)
+#define IT2_DETOUR_SPACING_COS \
+    (1.0f - IT2_DETOUR_SPACING_A2 / 2.0f * \
+                (1.0f - IT2_DETOUR_SPACING_A2 / 12.0f * (1.0f - IT2_DETOUR_SPACING_A2 / 30.0f)))
+
+/* Direction of scan entry i (beam i - 1) in the robot frame (x forward,
+ * y left), made here rather than kept: static RAM is the scarcer on the
+ * MCU. */
+static void it2_detour_dir(unsigned i, float *s, float *c)
+{
+    const float step = IT2_DETOUR_SPACING_RAD;
+    float a = (float)((int)i - 1) * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
+    it2_sincosf(a, s, c);
+}
+
 /* A frame's beams as the gap rule reads them: ranges capped at D, how far
  * along each the robot's centre can go (keep short of what it hit), and
- * the beam directions in the robot frame (x forward, y left), made here
- * rather than kept: static RAM is the scarcer on the MCU. */
+ * the directions. */
 struct it2_detour_scan {
-    float r[HAL_BEAMS];
-    float free[HAL_BEAMS];
-    float c[HAL_BEAMS];
-    float s[HAL_BEAMS];
+    float r[IT2_DETOUR_SCAN];
+    float free[IT2_DETOUR_SCAN];
+    float c[IT2_DETOUR_SCAN];
+    float s[IT2_DETOUR_SCAN];
 };
 
-static void it2_detour_scan(const float ranges[HAL_BEAMS], float range_max, float keep_m,
-                            struct it2_detour_scan *sc)
+static void it2_detour_scan(const float ranges[HAL_BEAMS], const float behind[2],
+                            float range_max, float keep_m, struct it2_detour_scan *sc)
 {
-    const float step = (float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1);
-    for (unsigned i = 0; i < HAL_BEAMS; i++) {
-        float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
-        it2_sincosf(a, &sc->s[i], &sc->c[i]);
-        sc->r[i] = ranges[i] < range_max ? ranges[i] : range_max;
+    for (unsigned i = 0; i < IT2_DETOUR_SCAN; i++) {
+        float r;
+        if (i == 0u || i == HAL_BEAMS + 1u) {
+            /* an end's direction is never read: its edge is put on its
+             * neighbour's, as every edge is */
+            r = behind[i == 0u ? IT2_DETOUR_BEHIND_RIGHT : IT2_DETOUR_BEHIND_LEFT];
+            sc->s[i] = 0.0f;
+            sc->c[i] = 0.0f;
+        } else {
+            r = ranges[i - 1u];
+            it2_detour_dir(i, &sc->s[i], &sc->c[i]);
+        }
+        sc->r[i] = r < range_max ? r : range_max;
         sc->free[i] = sc->r[i] < range_max ? sc->r[i] - keep_m : sc->r[i];
     }
 }
@@ -66,6 +97,11 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal)
     dt->lost = IT2_DETOUR_CORNER_STEPS; /* no boundary met yet: search, no corner */
     dt->side = 0;
     dt->through = 0;
+    dt->behind_seen = 0;
+    for (unsigned k = 0; k < 3u; k++) {
+        dt->mark_x[k] = 0.0f;
+        dt->mark_y[k] = 0.0f;
+    }
 }
 
 /* Keep the nearer boundary on its side; on a tie turn the way the goal
@@ -188,17 +224,17 @@ static int it2_detour_pair(const struct it2_detour_scan *sc, unsigned a, unsigne
     return 1;
 }
 
-int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
-                   float gx, float gy, float reach_m, struct it2_gap *gap)
+int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
+                   float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap)
 {
     struct it2_detour_scan sc;
     struct it2_gap g;
     float best = reach_m * reach_m, d2;
     int found = 0;
-    it2_detour_scan(ranges, range_max, keep_m, &sc);
+    it2_detour_scan(ranges, behind, range_max, keep_m, &sc);
     /* two free beams at least: one alone says nothing of the width */
-    for (unsigned a = 0; a + 3u < HAL_BEAMS; a++) {
-        for (unsigned b = a + 3u; b < HAL_BEAMS; b++) {
+    for (unsigned a = 0; a + 3u < IT2_DETOUR_SCAN; a++) {
+        for (unsigned b = a + 3u; b < IT2_DETOUR_SCAN; b++) {
             if (!(sc.r[a] < range_max && sc.r[b] < range_max) ||
                 !it2_detour_pair(&sc, a, b, keep_m, gx, gy, &d2, &g)) {
                 continue;
@@ -211,6 +247,49 @@ int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
         }
     }
     return found;
+}
+
+/* The range of the point fan end k's beam hit, or of the one it hit last
+ * while that point lies within a beam spacing beyond it, carried by
+ * it2_detour_drove: an edge of an opening the robot passes abeam, which
+ * the beams alone would show with no edge on that side. range_max: none. */
+static float it2_detour_behind(struct it2_detour *dt, unsigned k,
+                               const float ranges[HAL_BEAMS], float range_max)
+{
+    const unsigned end = k == IT2_DETOUR_BEHIND_RIGHT ? 0u : HAL_BEAMS - 1u;
+    const uint8_t bit = (uint8_t)(1u << k);
+    float s, c;
+    it2_detour_dir(end + 1u, &s, &c);
+    if (ranges[end] < range_max) {
+        dt->mark_x[k] = ranges[end] * c;
+        dt->mark_y[k] = ranges[end] * s;
+        dt->behind_seen |= bit;
+        return range_max;
+    }
+    float x = dt->mark_x[k], y = dt->mark_y[k];
+    float r = it2_sqrtf(x * x + y * y);
+    float out = k == IT2_DETOUR_BEHIND_RIGHT ? x * s - y * c : y * c - x * s;
+    int beyond_one_spacing = x * c + y * s < IT2_DETOUR_SPACING_COS * r;
+    if (!(dt->behind_seen & bit) || out < 0.0f || beyond_one_spacing || !(r < range_max)) {
+        dt->behind_seen &= (uint8_t)~bit;
+        return range_max;
+    }
+    return r;
+}
+
+void it2_detour_drove(struct it2_detour *dt, unsigned action, float step_m)
+{
+    if (dt->cfg.stall_steps == 0u || (dt->behind_seen == 0u && dt->through != 2u)) {
+        return;
+    }
+    float theta = it2_action_angle(action), tx, ty, s, c;
+    it2_arc_end(theta, step_m, &tx, &ty);
+    it2_sincosf(theta, &s, &c);
+    for (unsigned k = 0; k < 3u; k++) {
+        float dx = dt->mark_x[k] - tx, dy = dt->mark_y[k] - ty;
+        dt->mark_x[k] = c * dx + s * dy;
+        dt->mark_y[k] = c * dy - s * dx;
+    }
 }
 
 /* The goal in the robot frame from its distance and bearing / pi. */
@@ -263,8 +342,8 @@ static unsigned it2_detour_aim(float x, float y)
  * far is seen, while a detour is under way or the goal is blocked: steer
  * for it (1, *action set). */
 static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
-                               float bearing, float range_max, float d_goal,
-                               unsigned *action)
+                               const float behind[2], float bearing, float range_max,
+                               float d_goal, unsigned *action)
 {
     struct it2_gap gap;
     float gx, gy, reach = dt->d_best - dt->cfg.progress_m;
@@ -273,12 +352,14 @@ static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEA
         return 0;
     }
     it2_detour_goal(d_goal, bearing, &gx, &gy);
-    if (!it2_detour_gap(ranges, range_max, IT2_DETOUR_KEEP_M, gx, gy, reach, &gap)) {
+    if (!it2_detour_gap(ranges, behind, range_max, IT2_DETOUR_KEEP_M, gx, gy, reach, &gap)) {
         return 0;
     }
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
     if (dt->side != 0) {
         dt->through = (dt->through == 2u || gap.inside) ? 2u : 1u;
+        dt->mark_x[IT2_DETOUR_AIM] = gap.aim_x;
+        dt->mark_y[IT2_DETOUR_AIM] = gap.aim_y;
     }
     return 1;
 }
@@ -291,11 +372,22 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
         return 0;
     }
     it2_detour_progress(dt, d_goal);
-    if (it2_detour_gap_step(dt, ranges, x[3], range_max, d_goal, action)) {
+    const float behind[2] = {
+        it2_detour_behind(dt, IT2_DETOUR_BEHIND_RIGHT, ranges, range_max),
+        it2_detour_behind(dt, IT2_DETOUR_BEHIND_LEFT, ranges, range_max),
+    };
+    if (it2_detour_gap_step(dt, ranges, behind, x[3], range_max, d_goal, action)) {
+        return 1;
+    }
+    const float aim_x = dt->mark_x[IT2_DETOUR_AIM], aim_y = dt->mark_y[IT2_DETOUR_AIM];
+    if (dt->through == 2u && aim_x > 0.0f) {
+        /* in the gap, its edges abeam beyond the fan: on for the point
+         * beyond it, where it was last seen */
+        *action = it2_detour_aim(aim_x, aim_y);
         return 1;
     }
     if (dt->through == 2u) {
-        dt->side = 0; /* out of sight of the gap it was in: through, the detour is over */
+        dt->side = 0; /* past the point beyond the gap it was in: through, the detour is over */
     }
     dt->through = 0; /* lost from short of it: the follow goes on */
     it2_detour_mode(dt, x, d_goal, d_min);

@@ -43,7 +43,19 @@ struct it2_detour {
     uint8_t lost;         /* steps since the boundary was last in reach */
     int8_t side;          /* 0: the policy acts; +1 boundary kept on the left, -1 right */
     uint8_t through;      /* a detour steering for a gap: 1 short of it, 2 in it */
+    uint8_t behind_seen;  /* bit k: mark k (IT2_DETOUR_BEHIND_*) holds a point */
+    /* Points kept in the robot frame (metres, x forward, y left) and
+     * carried by it2_detour_drove: [IT2_DETOUR_BEHIND_*] the point each
+     * end beam of the fan hit last, [IT2_DETOUR_AIM] the aim point of the
+     * gap steered for (it2_gap). */
+    float mark_x[3];
+    float mark_y[3];
 };
+
+/* The ends of the fan: beam 0 (rightmost) and beam HAL_BEAMS - 1. */
+#define IT2_DETOUR_BEHIND_RIGHT 0u
+#define IT2_DETOUR_BEHIND_LEFT 1u
+#define IT2_DETOUR_AIM 2u
 
 /* A gap between two obstacle points the beams saw, in the robot frame
  * (metres, x forward, y left): aim_x, aim_y lie beyond its middle. */
@@ -60,7 +72,10 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
 void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
 /* Of the passable gaps in ranges (the frame's beams, metres from the
- * centre, capped at range_max), the one through which the beams show a
+ * centre, capped at range_max) and behind (the ranges of an obstacle point
+ * just beyond each end of the fan, [IT2_DETOUR_BEHIND_RIGHT] and
+ * [IT2_DETOUR_BEHIND_LEFT], each counted as a beam one spacing further
+ * round; range_max: none), the one through which the beams show a
  * point the robot's centre can reach (keep_m short of what a beam hit)
  * nearest the goal (at gx, gy in the robot frame), if that point is
  * nearer than reach_m: 1 and *gap, else 0. A gap: beams a and b
@@ -70,8 +85,8 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal);
  * both edges' ranges. The robot is inside it when nearer the edges'
  * middle than half their distance. Its aim point lies beyond the edges'
  * middle by half their distance. */
-int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
-                   float gx, float gy, float reach_m, struct it2_gap *gap);
+int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
+                   float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap);
 
 /* One step with the frame's beams (metres from the centre), the network
  * state x (sectors / D, bearing / pi, see it2_state.h), the sensor range
@@ -84,5 +99,10 @@ int it2_detour_gap(const float ranges[HAL_BEAMS], float range_max, float keep_m,
 int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
                     const float x[IT2_N_IN], float range_max, float d_goal,
                     float d_min, unsigned *action);
+
+/* The robot drove action `action` over a path of step_m metres: carry the
+ * points remembered (beyond the fan, beyond the gap) into the frame it
+ * ends in. */
+void it2_detour_drove(struct it2_detour *dt, unsigned action, float step_m);
 
 #endif /* IT2_DETOUR_H */

@@ -1,6 +1,7 @@
 #include "nav/it2_shield.h"
 
 #include "common/it2_math.h"
+#include "robot/it2_drive.h"
 
 #define IT2_SHIELD_DEG_TO_RAD 0.0174532925f
 #define IT2_SHIELD_RADIUS_M ((float)HAL_ROBOT_RADIUS_M)
@@ -76,20 +77,16 @@ static float it2_shield_nearest2(const struct it2_shield_points *pts, float x, f
     return best;
 }
 
-/* Smallest squared distance to an obstacle point along action a's arc:
- * after a fraction f of the period the heading has turned by f theta and
- * the centre lies on the chord at angle f theta / 2, at length
- * s f sinc(f theta / 2), s the step's path length. */
+/* Smallest squared distance to an obstacle point along action a's arc,
+ * at the ends of IT2_SHIELD_SAMPLES equal parts of the period. */
 static float it2_shield_sweep2(const struct it2_shield_points *pts, float step_m, unsigned a)
 {
-    float theta = it2_shield_action_deg[a] * IT2_SHIELD_DEG_TO_RAD;
+    float theta = it2_action_angle(a);
     float best = 3.4e38f;
     for (unsigned k = 1; k <= IT2_SHIELD_SAMPLES; k++) {
-        float f = (float)k / (float)IT2_SHIELD_SAMPLES;
-        float half = 0.5f * f * theta, s, c;
-        it2_sincosf(half, &s, &c);
-        float chord = step_m * f * (half != 0.0f ? s / half : 1.0f);
-        float d2 = it2_shield_nearest2(pts, chord * c, chord * s);
+        float f = (float)k / (float)IT2_SHIELD_SAMPLES, x, y;
+        it2_arc_end(f * theta, f * step_m, &x, &y);
+        float d2 = it2_shield_nearest2(pts, x, y);
         if (d2 < best) {
             best = d2;
         }

@@ -1,5 +1,7 @@
 #include "robot/it2_drive.h"
 
+#include "common/it2_math.h"
+
 #define IT2_DEG_TO_RAD 0.0174532925f
 
 static const float it2_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
@@ -21,4 +23,13 @@ struct it2_wheels it2_drive(unsigned a, float d_min, float range_max)
     float half_track_speed = 0.5f * IT2_WHEEL_BASE_M * it2_action_angle(a) / IT2_DT_S;
     struct it2_wheels w = { v - half_track_speed, v + half_track_speed };
     return w;
+}
+
+void it2_arc_end(float theta, float step_m, float *x, float *y)
+{
+    float half = 0.5f * theta, s, c;
+    it2_sincosf(half, &s, &c);
+    float chord = step_m * (half != 0.0f ? s / half : 1.0f);
+    *x = chord * c;
+    *y = chord * s;
 }

@@ -20,4 +20,9 @@ float it2_speed(float d_min, float range_max);
  * sensor of range range_max (D, metres, > 0). */
 struct it2_wheels it2_drive(unsigned a, float d_min, float range_max);
 
+/* Where an arc of path length step_m (metres) that turns the heading by
+ * theta (radians, left positive) ends, in the frame it starts from (x
+ * forward, y left): on the chord at theta / 2, at step_m sinc(theta / 2). */
+void it2_arc_end(float theta, float step_m, float *x, float *y);
+
 #endif /* IT2_DRIVE_H */

@@ -9,6 +9,7 @@
 #include "nav/it2_detour.h"
 
 #define D 5.0f
+static const float NONE_BEHIND[2] = { D, D }; /* no edge point beyond the fan */
 enum { LEFT30 = 0, LEFT15 = 1, STRAIGHT = 2, RIGHT15 = 3, RIGHT30 = 4 };
 
 static struct it2_detour detour_on(uint16_t stall)
@@ -294,7 +295,7 @@ static void test_a_gap_wider_than_the_robot_and_its_margins_is_found(void **stat
     float r[HAL_BEAMS];
     struct it2_gap gap;
     wall_ahead(1.0f, -0.5f, 0.5f, r);
-    assert_int_equal(it2_detour_gap(r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
+    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
     assert_true(gap.aim_x > 1.0f);              /* beyond the wall */
     assert_true(fabsf(gap.aim_y) < 0.15f);      /* through the opening's middle */
 }
@@ -304,7 +305,7 @@ static void test_a_gap_narrower_than_the_robot_and_its_margins_is_refused(void *
     float r[HAL_BEAMS];
     struct it2_gap gap;
     wall_ahead(1.0f, -0.24f, 0.24f, r); /* the dead end's 0.48 m */
-    assert_int_equal(it2_detour_gap(r, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
 }
 
 static void test_a_concave_corner_is_no_gap(void **state_)
@@ -316,7 +317,7 @@ static void test_a_concave_corner_is_no_gap(void **state_)
     for (int i = 0; i < HAL_BEAMS; i++) {
         r[i] = ahead[i] < left[i] ? ahead[i] : left[i];
     }
-    assert_int_equal(it2_detour_gap(r, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
 }
 
 static void test_a_gap_showing_nothing_nearer_the_goal_is_not_taken(void **state_)
@@ -325,8 +326,8 @@ static void test_a_gap_showing_nothing_nearer_the_goal_is_not_taken(void **state
     struct it2_gap gap;
     wall_ahead(1.0f, -0.5f, 0.5f, r);
     /* the goal 6 m behind: nothing seen through the gap is within 5.9 m */
-    assert_int_equal(it2_detour_gap(r, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
-    assert_int_equal(it2_detour_gap(r, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
+    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
 }
 
 static void test_following_turns_into_a_passable_gap_towards_the_goal(void **state_)
@@ -353,19 +354,40 @@ static void test_following_passes_a_gap_too_narrow_for_the_robot(void **state_)
     assert_int_equal(dt.side, 1); /* still following */
 }
 
-static void test_out_of_sight_of_the_gap_it_was_in_the_detour_ends(void **state_)
+/* A follow that has taken the robot into the mouth of a 1 m gap ahead
+ * (dt.through 2); then its edges leave the fan: nothing in sight. */
+static struct it2_detour in_a_gap_out_of_sight(float r[HAL_BEAMS], float x[IT2_N_IN])
 {
-    float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a;
     struct it2_detour dt = following_left(x);
-    wall_ahead(0.3f, -0.5f, 0.5f, r); /* in the mouth of a 1 m gap */
+    wall_ahead(0.3f, -0.5f, 0.5f, r);
     sectors_of(r, 0.0f, x);
     assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
     assert_int_equal(dt.through, 2);
+    it2_detour_drove(&dt, STRAIGHT, 0.3f);
     for (int i = 0; i < HAL_BEAMS; i++) {
-        r[i] = D; /* through: nothing in sight */
+        r[i] = D;
     }
     sectors_of(r, 0.0f, x);
+    return dt;
+}
+
+static void test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a = 99u;
+    struct it2_detour dt = in_a_gap_out_of_sight(r, x);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 1);
+    assert_int_equal(a, STRAIGHT); /* the point beyond lies straight ahead */
+    assert_int_equal(dt.side, 1);
+}
+
+static void test_past_the_point_beyond_the_gap_the_detour_ends(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    struct it2_detour dt = in_a_gap_out_of_sight(r, x);
+    it2_detour_drove(&dt, STRAIGHT, 1.2f);
     assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 0);
     assert_int_equal(dt.side, 0);
     assert_int_equal(dt.through, 0);
@@ -384,6 +406,61 @@ static void test_a_gap_lost_from_short_of_it_leaves_the_follow_going(void **stat
     assert_int_equal(step(&dt, x, 6.0f, &a), 1);
     assert_int_equal(dt.side, 1);
     assert_int_equal(dt.through, 0);
+}
+
+static void test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot(void **state_)
+{
+    float r[HAL_BEAMS];
+    const float behind[2] = { D, 0.7018f }; /* the wall's end at (-0.05, 0.7) */
+    struct it2_gap gap;
+    wall_left(0.7f, -0.05f, 0.95f, r); /* abeam of the opening: the left end beam sees through */
+    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 0.45f, 4.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(r, behind, D, keep, 0.45f, 4.0f, 5.9f, &gap), 1);
+    assert_true(gap.aim_y > 0.7f); /* beyond the wall */
+}
+
+/* Following the wall on the left, its end beam hitting it; the robot then
+ * drives `ahead` metres straight on, and the beam sees through an opening
+ * that began just ahead of the point it hit: does the gap rule steer for
+ * it (dt.through)? */
+static int gap_after_the_edge_passed_behind(struct it2_detour *dt, float ahead)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    wall_left(0.7f, 0.03f, 1.03f, r);
+    sectors_of(r, 0.45f, x);
+    (void)it2_detour_step(dt, r, x, D, 6.0f, min_range(r), &a);
+    it2_detour_drove(dt, STRAIGHT, ahead);
+    wall_left(0.7f, 0.03f - ahead, 1.03f - ahead, r);
+    sectors_of(r, 0.45f, x);
+    assert_int_equal(it2_detour_step(dt, r, x, D, 6.0f, min_range(r), &a), 1);
+    return dt->through;
+}
+
+static void test_an_edge_the_end_beam_hit_stands_once_it_is_behind_the_fan(void **state_)
+{
+    float x[IT2_N_IN];
+    struct it2_detour dt = following_left(x);
+    assert_int_equal(gap_after_the_edge_passed_behind(&dt, 0.08f), 1);
+}
+
+static void test_an_edge_more_than_a_beam_spacing_behind_is_forgotten(void **state_)
+{
+    float x[IT2_N_IN];
+    struct it2_detour dt = following_left(x);
+    assert_int_equal(gap_after_the_edge_passed_behind(&dt, 0.3f), 0); /* 23 deg behind */
+}
+
+static void test_a_reset_forgets_the_edges_behind_the_fan(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    wall_left(0.7f, 0.03f, 1.03f, r);
+    sectors_of(r, 0.45f, x);
+    (void)it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a);
+    it2_detour_reset(&dt, 6.0f);
+    assert_int_equal(dt.behind_seen, 0);
 }
 
 static void test_a_blocked_goal_steers_for_a_gap_before_any_stall(void **state_)
@@ -433,8 +510,13 @@ int main(void)
         cmocka_unit_test(test_a_gap_showing_nothing_nearer_the_goal_is_not_taken),
         cmocka_unit_test(test_following_turns_into_a_passable_gap_towards_the_goal),
         cmocka_unit_test(test_following_passes_a_gap_too_narrow_for_the_robot),
-        cmocka_unit_test(test_out_of_sight_of_the_gap_it_was_in_the_detour_ends),
+        cmocka_unit_test(test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond),
+        cmocka_unit_test(test_past_the_point_beyond_the_gap_the_detour_ends),
         cmocka_unit_test(test_a_gap_lost_from_short_of_it_leaves_the_follow_going),
+        cmocka_unit_test(test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot),
+        cmocka_unit_test(test_an_edge_the_end_beam_hit_stands_once_it_is_behind_the_fan),
+        cmocka_unit_test(test_an_edge_more_than_a_beam_spacing_behind_is_forgotten),
+        cmocka_unit_test(test_a_reset_forgets_the_edges_behind_the_fan),
         cmocka_unit_test(test_a_blocked_goal_steers_for_a_gap_before_any_stall),
         cmocka_unit_test(test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy),
     };

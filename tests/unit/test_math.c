@@ -74,6 +74,25 @@ static void test_sincosf_within_3e7_on_the_half_circle(void **state)
     assert_true(s == 0.0f && c == 1.0f);
 }
 
+static void test_sqrtf_within_1_ulp_over_the_normal_floats(void **state)
+{
+    (void)state;
+    /* 2^-126 to 2^127 in 200,000 geometric steps, plus the powers of 4 */
+    for (int i = 0; i <= 200000; i++) {
+        float x = (float)ldexp(1.0 + (i % 1000) / 1000.0, -126 + i * 253 / 200000);
+        double want = sqrt((double)x), got = (double)it2_sqrtf(x);
+        assert_true(fabs(got - want) <= ldexp(want, -23));
+    }
+    assert_true(it2_sqrtf(4.0f) == 2.0f && it2_sqrtf(0.25f) == 0.5f);
+}
+
+static void test_sqrtf_passes_zero_and_inf_through(void **state)
+{
+    (void)state;
+    assert_true(it2_sqrtf(0.0f) == 0.0f);
+    assert_true(it2_sqrtf(INFINITY) == INFINITY);
+}
+
 static void test_isfinite_rejects_nan_and_inf(void **state)
 {
     assert_true(it2_isfinite(1.0f));
@@ -153,6 +172,8 @@ int main(void)
         cmocka_unit_test(test_expf_is_exact_at_zero_and_saturates),
         cmocka_unit_test(test_tanhf_is_accurate_odd_and_saturating),
         cmocka_unit_test(test_sincosf_within_3e7_on_the_half_circle),
+        cmocka_unit_test(test_sqrtf_within_1_ulp_over_the_normal_floats),
+        cmocka_unit_test(test_sqrtf_passes_zero_and_inf_through),
         cmocka_unit_test(test_isfinite_rejects_nan_and_inf),
         cmocka_unit_test(test_rng_same_seed_same_sequence),
         cmocka_unit_test(test_rng_different_seeds_differ),
