@@ -16,7 +16,11 @@
  * passable (wider than the robot's diameter plus IT2_DETOUR_GAP_CLEAR_M
  * each side) through which the robot can reach a point nearer the goal
  * than its best is steered through (TangentBug's leave rule); a follow
- * ends once through it. Needs no map and no pose: the beams, goal
+ * ends once through it. The obstacle point each end beam of the fan hit
+ * last, and the aim point beyond a gap, are kept for a few steps by dead
+ * reckoning from the actions driven (it2_detour_drove), so a gap passed
+ * abeam, its near edge just behind the fan, is seen, and a robot in a gap
+ * drives on until past it. Needs no map and no pose: the beams, goal
  * distance and bearing (docs/model.md, "Detour layer"). */
 #ifndef IT2_DETOUR_H
 #define IT2_DETOUR_H

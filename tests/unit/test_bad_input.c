@@ -15,6 +15,7 @@
 
 #include "app/it2_app.h"
 #include "app/it2_setup.h"
+#include "beams.h"
 #include "hal_fake.h"
 #include "it2_err.h"
 
@@ -107,7 +108,7 @@ static struct hal_frame world_frame(const struct world *w, int32_t seq, int eval
     f.episode = w->episode;
     f.step = w->step;
     for (int i = 0; i < HAL_BEAMS; i++) {
-        float beam = (-90.0f + (float)i * 180.0f / (float)(HAL_BEAMS - 1)) * PI_F / 180.0f;
+        float beam = (float)beam_angle_rad(i);
         f.ranges_m[i] = ray(w, w->heading + beam);
     }
     f.range_max_m = D_M;

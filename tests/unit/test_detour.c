@@ -6,6 +6,7 @@
 #include <math.h>
 #include <cmocka.h>
 
+#include "beams.h"
 #include "nav/it2_detour.h"
 
 #define D 5.0f
@@ -238,7 +239,7 @@ static void test_reset_hands_control_back_to_the_policy(void **state_)
 
 static float beam_rad(int i)
 {
-    return (-90.0f + (float)i * 180.0f / (float)(HAL_BEAMS - 1)) * 3.14159265f / 180.0f;
+    return (float)beam_angle_rad(i);
 }
 
 /* A wall across the heading dist metres ahead, open between y_lo and

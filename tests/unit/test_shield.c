@@ -7,6 +7,7 @@
 #include <math.h>
 #include <cmocka.h>
 
+#include "beams.h"
 #include "nav/it2_shield.h"
 
 #define D ((float)HAL_RANGE_MAX_M)
@@ -117,7 +118,7 @@ static void wall_ahead(float r[HAL_BEAMS], double wall_x, double tilt_deg)
 {
     open_space(r);
     for (int i = 0; i < HAL_BEAMS; i++) {
-        double a = (-90.0 + i * 180.0 / (HAL_BEAMS - 1)) * DEG;
+        double a = beam_angle_rad(i);
         double c = cos(a + tilt_deg * DEG);
         if (c > 0.1) {
             r[i] = (float)(wall_x * cos(tilt_deg * DEG) / c);
