@@ -94,8 +94,12 @@
 #define IT2_BETA_MPS 2.0f          /* speed scale beta of v = beta min(d_min, D) / D */
 #define IT2_DT_S ((float)HAL_DT_S) /* control period, seconds */
 #define IT2_WHEEL_BASE_M ((float)HAL_WHEEL_BASE_M) /* differential drive track, metres */
-/* heading change per step, left positive */
+/* heading change per step, left positive, from the sharpest left turn to
+ * the sharpest right one (the shield and the detour layer count on that
+ * order) */
 #define IT2_ACTION_DEG {30.0f, 15.0f, 0.0f, -15.0f, -30.0f}
+#define IT2_ACT_SHARP_LEFT 0u
+#define IT2_ACT_SHARP_RIGHT (IT2_N_OUT - 1u)
 
 /* Initial sets from expertise (docs/model.md, "Initial sets from
  * expertise"), in normalised input units, {m1, m2, sigma} each: distance /

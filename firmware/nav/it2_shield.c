@@ -8,8 +8,6 @@
 /* Points of an action's arc tested: the ends of 4 equal parts of the period. */
 #define IT2_SHIELD_SAMPLES 4u
 
-static const float it2_shield_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
-
 void it2_shield_cfg_default(struct it2_shield_cfg *cfg)
 {
     cfg->margin_m = IT2_SHIELD_MARGIN_M;
@@ -20,16 +18,6 @@ void it2_shield_init(struct it2_shield *sh, const struct it2_shield_cfg *cfg)
     const float fan = (float)HAL_BEAM_FAN_DEG * IT2_SHIELD_DEG_TO_RAD;
     sh->cfg = *cfg;
     sh->vetoes = 0;
-    sh->turn_left = 0;
-    sh->turn_right = 0;
-    for (unsigned a = 1; a < IT2_N_OUT; a++) {
-        if (it2_shield_action_deg[a] > it2_shield_action_deg[sh->turn_left]) {
-            sh->turn_left = a;
-        }
-        if (it2_shield_action_deg[a] < it2_shield_action_deg[sh->turn_right]) {
-            sh->turn_right = a;
-        }
-    }
     it2_shield_reset(sh);
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
         float a = -0.5f * fan + (float)i * fan / (float)(HAL_BEAMS - 1);
@@ -140,8 +128,8 @@ unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
     }
     sh->vetoes++;
     if (best == IT2_N_OUT) {
-        best = sweep2[sh->turn_left] >= sweep2[sh->turn_right] ? sh->turn_left
-                                                                : sh->turn_right;
+        best = sweep2[IT2_ACT_SHARP_LEFT] >= sweep2[IT2_ACT_SHARP_RIGHT] ? IT2_ACT_SHARP_LEFT
+                                                                          : IT2_ACT_SHARP_RIGHT;
         sh->loiter = best;
     }
     return best;

@@ -37,8 +37,6 @@ struct it2_shield {
     struct it2_shield_cfg cfg;
     float beam_cos[HAL_BEAMS];  /* beam directions in the robot frame, */
     float beam_sin[HAL_BEAMS];  /* x forward, y left                   */
-    unsigned turn_left;         /* the sharpest turns of IT2_ACTION_DEG */
-    unsigned turn_right;
     unsigned loiter;            /* the turn being held, IT2_N_OUT: none */
     uint32_t vetoes;            /* actions replaced so far */
 };
