@@ -394,14 +394,23 @@ static void test_past_the_point_beyond_the_gap_the_detour_ends(void **state_)
     assert_int_equal(dt.through, 0);
 }
 
-static void test_a_gap_lost_from_short_of_it_leaves_the_follow_going(void **state_)
+/* One step beside the wall 0.7 m to the left, open between x_lo and x_hi
+ * ahead, the goal at bearing / pi: 1 if the layer drove. */
+static int step_beside_an_opening(struct it2_detour *dt, float x_lo, float x_hi, float bearing)
 {
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a;
+    wall_left(0.7f, x_lo, x_hi, r);
+    sectors_of(r, bearing, x);
+    return it2_detour_step(dt, r, x, D, 6.0f, min_range(r), &a);
+}
+
+static void test_a_gap_lost_from_short_of_it_leaves_the_follow_going(void **state_)
+{
+    float x[IT2_N_IN];
+    unsigned a;
     struct it2_detour dt = following_left(x);
-    wall_left(0.7f, 0.5f, 1.5f, r);
-    sectors_of(r, 0.25f, x);
-    it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a);
+    (void)step_beside_an_opening(&dt, 0.5f, 1.5f, 0.25f);
     assert_int_equal(dt.through, 1);
     state(0.7f, 3.0f, 5.0f, 0.25f, x); /* the wall again, no gap */
     assert_int_equal(step(&dt, x, 6.0f, &a), 1);
@@ -426,15 +435,9 @@ static void test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot(void 
  * it (dt.through)? */
 static int gap_after_the_edge_passed_behind(struct it2_detour *dt, float ahead)
 {
-    float x[IT2_N_IN], r[HAL_BEAMS];
-    unsigned a;
-    wall_left(0.7f, 0.03f, 1.03f, r);
-    sectors_of(r, 0.45f, x);
-    (void)it2_detour_step(dt, r, x, D, 6.0f, min_range(r), &a);
+    (void)step_beside_an_opening(dt, 0.03f, 1.03f, 0.45f);
     it2_detour_drove(dt, STRAIGHT, ahead);
-    wall_left(0.7f, 0.03f - ahead, 1.03f - ahead, r);
-    sectors_of(r, 0.45f, x);
-    assert_int_equal(it2_detour_step(dt, r, x, D, 6.0f, min_range(r), &a), 1);
+    assert_int_equal(step_beside_an_opening(dt, 0.03f - ahead, 1.03f - ahead, 0.45f), 1);
     return dt->through;
 }
 
@@ -454,12 +457,10 @@ static void test_an_edge_more_than_a_beam_spacing_behind_is_forgotten(void **sta
 
 static void test_a_reset_forgets_the_edges_behind_the_fan(void **state_)
 {
-    float x[IT2_N_IN], r[HAL_BEAMS];
-    unsigned a;
+    float x[IT2_N_IN];
     struct it2_detour dt = following_left(x);
-    wall_left(0.7f, 0.03f, 1.03f, r);
-    sectors_of(r, 0.45f, x);
-    (void)it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a);
+    (void)step_beside_an_opening(&dt, 0.03f, 1.03f, 0.45f);
+    assert_int_not_equal(dt.behind_seen, 0);
     it2_detour_reset(&dt, 6.0f);
     assert_int_equal(dt.behind_seen, 0);
 }
