@@ -220,9 +220,6 @@ static int it2_detour_pair(const struct it2_detour_scan *sc, unsigned a, unsigne
     float mx = e[0] + 0.5f * wx, my = e[1] + 0.5f * wy;
     gap->aim_x = mx + 0.5f * n[0];
     gap->aim_y = my + 0.5f * n[1];
-    float to_exit = 2.0f * keep_m / it2_sqrtf(wx * wx + wy * wy); /* passable: > 0 */
-    gap->exit_x = mx + to_exit * n[0];
-    gap->exit_y = my + to_exit * n[1];
     gap->inside = mx * mx + my * my <= 0.25f * (wx * wx + wy * wy);
     return 1;
 }
@@ -361,8 +358,8 @@ static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEA
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
     if (dt->side != 0) {
         dt->through = (dt->through == 2u || gap.inside) ? 2u : 1u;
-        dt->mark_x[IT2_DETOUR_EXIT] = gap.exit_x;
-        dt->mark_y[IT2_DETOUR_EXIT] = gap.exit_y;
+        dt->mark_x[IT2_DETOUR_AIM] = gap.aim_x;
+        dt->mark_y[IT2_DETOUR_AIM] = gap.aim_y;
     }
     return 1;
 }
@@ -382,15 +379,15 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
     if (it2_detour_gap_step(dt, ranges, behind, x[3], range_max, d_goal, action)) {
         return 1;
     }
-    const float exit_x = dt->mark_x[IT2_DETOUR_EXIT], exit_y = dt->mark_y[IT2_DETOUR_EXIT];
-    if (dt->through == 2u && exit_x > 0.0f) {
-        /* in the gap, its edges abeam beyond the fan: on for its exit,
-         * where it was last seen */
-        *action = it2_detour_aim(exit_x, exit_y);
+    const float aim_x = dt->mark_x[IT2_DETOUR_AIM], aim_y = dt->mark_y[IT2_DETOUR_AIM];
+    if (dt->through == 2u && aim_x > 0.0f) {
+        /* in the gap, its edges abeam beyond the fan: on for the point
+         * beyond it, where it was last seen */
+        *action = it2_detour_aim(aim_x, aim_y);
         return 1;
     }
     if (dt->through == 2u) {
-        dt->side = 0; /* past the exit of the gap it was in: through, the detour is over */
+        dt->side = 0; /* past the point beyond the gap it was in: through, the detour is over */
     }
     dt->through = 0; /* lost from short of it: the follow goes on */
     it2_detour_mode(dt, x, d_goal, d_min);

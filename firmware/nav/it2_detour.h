@@ -20,7 +20,7 @@
  * last, and the aim point beyond a gap, are kept for a few steps by dead
  * reckoning from the actions driven (it2_detour_drove), so a gap passed
  * abeam, its near edge just behind the fan, is seen, and a robot in a gap
- * drives on until through it. Needs no map and no pose: the beams, goal
+ * drives on until past it. Needs no map and no pose: the beams, goal
  * distance and bearing (docs/model.md, "Detour layer"). */
 #ifndef IT2_DETOUR_H
 #define IT2_DETOUR_H
@@ -50,8 +50,8 @@ struct it2_detour {
     uint8_t behind_seen;  /* bit k: mark k (IT2_DETOUR_BEHIND_*) holds a point */
     /* Points kept in the robot frame (metres, x forward, y left) and
      * carried by it2_detour_drove: [IT2_DETOUR_BEHIND_*] the point each
-     * end beam of the fan hit last, [IT2_DETOUR_EXIT] the exit point of
-     * the gap steered for (it2_gap). */
+     * end beam of the fan hit last, [IT2_DETOUR_AIM] the aim point of the
+     * gap steered for (it2_gap). */
     float mark_x[3];
     float mark_y[3];
 };
@@ -59,15 +59,13 @@ struct it2_detour {
 /* The ends of the fan: beam 0 (rightmost) and beam HAL_BEAMS - 1. */
 #define IT2_DETOUR_BEHIND_RIGHT 0u
 #define IT2_DETOUR_BEHIND_LEFT 1u
-#define IT2_DETOUR_EXIT 2u
+#define IT2_DETOUR_AIM 2u
 
 /* A gap between two obstacle points the beams saw, in the robot frame
  * (metres, x forward, y left): aim_x, aim_y lie beyond its middle. */
 struct it2_gap {
     float aim_x;
     float aim_y;
-    float exit_x; /* 2 keep_m beyond the edges' middle: through it */
-    float exit_y;
     int inside;   /* 1: the robot's centre lies within the disc on its edges */
 };
 
@@ -90,7 +88,7 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal);
  * 2 keep_m from the other; every beam between reaches 2 keep_m beyond
  * both edges' ranges. The robot is inside it when nearer the edges'
  * middle than half their distance. Its aim point lies beyond the edges'
- * middle by half their distance, its exit point by 2 keep_m. */
+ * middle by half their distance. */
 int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
                    float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap);
 
@@ -107,7 +105,7 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
                     float d_min, unsigned *action);
 
 /* The robot drove action `action` over a path of step_m metres: carry the
- * points remembered (beyond the fan, the gap's exit) into the frame it
+ * points remembered (beyond the fan, beyond the gap) into the frame it
  * ends in. */
 void it2_detour_drove(struct it2_detour *dt, unsigned action, float step_m);
 

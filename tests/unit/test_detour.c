@@ -373,37 +373,17 @@ static struct it2_detour in_a_gap_out_of_sight(float r[HAL_BEAMS], float x[IT2_N
     return dt;
 }
 
-static void test_in_a_gap_out_of_sight_it_steers_on_for_its_exit(void **state_)
+static void test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond(void **state_)
 {
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a = 99u;
     struct it2_detour dt = in_a_gap_out_of_sight(r, x);
     assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 1);
-    assert_int_equal(a, STRAIGHT); /* the exit lies straight ahead */
+    assert_int_equal(a, STRAIGHT); /* the point beyond lies straight ahead */
     assert_int_equal(dt.side, 1);
 }
 
-static void test_a_wide_gaps_exit_lies_twice_the_clearance_beyond_its_edges(void **state_)
-{
-    float x[IT2_N_IN], r[HAL_BEAMS];
-    unsigned a;
-    struct it2_detour dt = following_left(x);
-    /* beams 3 and 11 hit at 1.34 m: edges 2.4 m apart; the aim point lies
-     * 1.2 m beyond their middle, the exit 0.6 m */
-    wall_ahead(0.3f, -0.9f, 0.9f, r);
-    sectors_of(r, 0.0f, x);
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
-    assert_int_equal(dt.through, 2);
-    it2_detour_drove(&dt, STRAIGHT, 1.4f);
-    for (int i = 0; i < HAL_BEAMS; i++) {
-        r[i] = D;
-    }
-    sectors_of(r, 0.0f, x);
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 0);
-    assert_int_equal(dt.side, 0);
-}
-
-static void test_past_the_gaps_exit_the_detour_ends(void **state_)
+static void test_past_the_point_beyond_the_gap_the_detour_ends(void **state_)
 {
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a;
@@ -532,9 +512,8 @@ int main(void)
         cmocka_unit_test(test_a_gap_showing_nothing_nearer_the_goal_is_not_taken),
         cmocka_unit_test(test_following_turns_into_a_passable_gap_towards_the_goal),
         cmocka_unit_test(test_following_passes_a_gap_too_narrow_for_the_robot),
-        cmocka_unit_test(test_in_a_gap_out_of_sight_it_steers_on_for_its_exit),
-        cmocka_unit_test(test_past_the_gaps_exit_the_detour_ends),
-        cmocka_unit_test(test_a_wide_gaps_exit_lies_twice_the_clearance_beyond_its_edges),
+        cmocka_unit_test(test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond),
+        cmocka_unit_test(test_past_the_point_beyond_the_gap_the_detour_ends),
         cmocka_unit_test(test_a_gap_lost_from_short_of_it_leaves_the_follow_going),
         cmocka_unit_test(test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot),
         cmocka_unit_test(test_an_edge_the_end_beam_hit_stands_once_it_is_behind_the_fan),
