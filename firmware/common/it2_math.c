@@ -121,9 +121,9 @@ float it2_sqrtf(float x)
     }
     uint32_t u;
     memcpy(&u, &x, sizeof u);
-    u = 0x1fbd1df5u + (u >> 1); /* halves the exponent: within 4 % of the root */
+    uint32_t half = 0x1fbd1df5u + (u >> 1); /* halves the exponent: within 4 % of the root */
     float y;
-    memcpy(&y, &u, sizeof y);
+    memcpy(&y, &half, sizeof y);
     for (unsigned k = 0; k < 3u; k++) {
         y = 0.5f * (y + x / y);
     }
