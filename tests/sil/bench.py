@@ -7,6 +7,7 @@ on the spot, so every episode runs to --max-steps).
 import argparse
 import json
 import os
+import random
 import subprocess
 import sys
 import tempfile
@@ -16,7 +17,7 @@ import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from common import lcmwire  # noqa: E402  (run id, claim, CRC)
+from common import lcm_url, lcmwire  # noqa: E402  (run id, claim, CRC)
 
 
 def main():
@@ -26,7 +27,7 @@ def main():
     p.add_argument("--episodes", type=int, default=10)
     p.add_argument("--max-steps", type=int, default=2000)
     p.add_argument("--port", type=int,
-                   default=20000 + int.from_bytes(os.urandom(2), "little") % 12700)
+                   default=lcm_url.private_port(random.Random(os.urandom(8))))
     a = p.parse_args()
 
     url = "udpm://239.255.76.67:%d?ttl=0" % a.port

@@ -5,7 +5,6 @@ Every missing tool is an AssertionError naming the package group, so a
 test that cannot run fails with a clear line instead of passing."""
 import collections
 import os
-import random
 import select
 import shutil
 import subprocess
@@ -17,6 +16,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOLS = os.path.join(ROOT, "tools")
 sys.path.insert(0, TOOLS)
+from common.lcm_url import private_url  # noqa: E402,F401  (the cases' URLs)
 LCM_PY = os.environ.get("IT2_LCM_PY", os.path.join(ROOT, "build", "host", "gen", "py"))
 sys.path.insert(0, LCM_PY)
 BUILD = os.environ.get("IT2_BUILD", os.path.join(ROOT, "build", "host"))
@@ -41,12 +41,6 @@ def need(exe, group="viz"):
     path = shutil.which(exe)
     assert path, "%s not found: `tools/deps.sh %s` could not install it" % (exe, group)
     return path
-
-
-def private_url():
-    r = random.Random(os.urandom(8))
-    return "udpm://239.255.%d.%d:%d?ttl=0" % (
-        r.randint(1, 254), r.randint(1, 254), r.randint(20000, 60000))
 
 
 def tool(name, *args, timeout=60, **kw):
