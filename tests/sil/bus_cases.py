@@ -20,7 +20,8 @@ from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_
 
 from ctl_cases import IT2NAV, ScriptedSim, drive
 from runner import case, port
-from silkit import IT2SIM, MAPS, ROOT, Cmd, lcm_url, lcmwire, run_sim, wheels
+from silkit import (IT2SIM, MAPS, ROOT, Cmd, lcm_url, lcmwire, run_sim, wait_listening,
+                    wheels)
 
 EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
 HOSTILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hostile.py")
@@ -205,12 +206,15 @@ def test_controller_that_loses_the_claim_lets_that_run_go_and_claims_the_next():
 
 @case
 def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_acts():
-    url = lcm_url(port())
+    p = port()
+    url = lcm_url(p)
     with tempfile.TemporaryDirectory() as tmp:
         errs = [open(os.path.join(tmp, "ctl%d" % i), "w+") for i in (0, 1)]
         ctls = [subprocess.Popen([IT2NAV, "run", "--lcm", url, "--timeout", "2"],
                                  stdout=subprocess.DEVNULL, stderr=e) for e in errs]
-        time.sleep(0.3)
+        # Both must hear the call: one that subscribes after the first claim
+        # never sees it, never claims, and the race is not tested.
+        wait_listening([c.pid for c in ctls], p)
         out = os.path.join(tmp, "out.json")
         sim = subprocess.run([IT2SIM, "--map", LANE, "--lcm", url, "--episodes", "2",
                               "--max-steps", "20", "--quiet", "--out", out],

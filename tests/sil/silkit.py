@@ -41,6 +41,54 @@ def lcm_url(port):
     return "udpm://239.255.76.67:%d?ttl=0" % port
 
 
+def wait_listening(pids, port, timeout=10.0):
+    """Returns once every process in pids holds a UDP socket on port (LCM
+    binds it when the process subscribes): a process started is not yet one
+    that hears the bus, and on a loaded machine it may take seconds."""
+    t0 = time.monotonic()
+    while True:
+        bound = _udp_inodes(port)
+        waiting = [p for p in pids if not bound & _socket_inodes(p)]
+        if not waiting:
+            return
+        if time.monotonic() - t0 > timeout:
+            raise AssertionError("pids %s bound no socket on port %d within %g s"
+                                 % (waiting, port, timeout))
+        time.sleep(0.02)
+
+
+def _udp_inodes(port):
+    inodes = set()
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            with open(table) as f:
+                rows = f.read().splitlines()[1:]
+        except OSError:
+            continue
+        for row in rows:
+            cols = row.split()
+            if int(cols[1].rsplit(":", 1)[1], 16) == port:
+                inodes.add(cols[9])
+    return inodes
+
+
+def _socket_inodes(pid):
+    fds = "/proc/%d/fd" % pid
+    inodes = set()
+    try:
+        names = os.listdir(fds)
+    except OSError:
+        return inodes  # exited: the caller's wait fails on its timeout
+    for name in names:
+        try:
+            target = os.readlink(os.path.join(fds, name))
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[len("socket:["):-1])
+    return inodes
+
+
 def wheels(v, omega):
     """(left, right) wheel speeds for forward speed v and turn rate omega."""
     return v - omega * WHEEL_BASE / 2, v + omega * WHEEL_BASE / 2
