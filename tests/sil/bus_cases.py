@@ -227,8 +227,11 @@ def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_a
         assert rcs == [0, 3], (rcs, texts)  # the loser never got a frame of its own
         loser = texts[[c.returncode for c in ctls].index(3)]
         assert re.search(r"dropped sensor frames: 0 undecodable, [1-9]\d* wrong run id", loser), loser
+        # It claimed too, and lost. (The simulator counts the losing claim
+        # only if it arrives before the run is over: not asserted.)
+        assert re.search(r" frames=0 .* host_claims=1\n", loser), loser
         r = json.load(open(out))
-        assert r["complete"] is True and r["dropped"]["other_controller"] >= 1, r["dropped"]
+        assert r["complete"] is True, r
 
 
 # --- real runs on a shared bus ------------------------------------------

@@ -40,9 +40,9 @@ static void run_counters(const struct it2_app *app)
     for (unsigned i = 0; i < n && i < 32u; i++) {
         fprintf(stderr, " %s=%lu", names[i], (unsigned long)values[i]);
     }
-    fprintf(stderr, " host_frames=%lu host_repeats=%lu host_stale=%lu host_corrupt=%lu\n",
-            (unsigned long)hs.frames, (unsigned long)hs.repeats, (unsigned long)hs.stale,
-            (unsigned long)hs.corrupt);
+    fprintf(stderr, " host_frames=%lu host_repeats=%lu host_stale=%lu host_corrupt=%lu "
+            "host_claims=%lu\n", (unsigned long)hs.frames, (unsigned long)hs.repeats,
+            (unsigned long)hs.stale, (unsigned long)hs.corrupt, (unsigned long)hs.claims);
 }
 
 int cmd_run(int argc, char **argv)
