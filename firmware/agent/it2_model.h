@@ -29,6 +29,12 @@ struct it2_model {
      * default. The agent's schedule calls it between episodes, never in
      * the control step. */
     void (*scale_rates)(void *net, float scale);
+
+    /* *params were written from outside these calls (a parameter load, a
+     * restore): the network drops what it derived from them and kept
+     * between calls. Whoever writes *params calls it before the next
+     * forward or update. */
+    void (*params_written)(void *net);
 };
 
 #endif /* IT2_MODEL_H */

@@ -296,5 +296,8 @@ int it2_app_save(const struct it2_app *app, uint8_t *buf, size_t cap)
 int it2_app_load(struct it2_app *app, uint8_t *buf, size_t cap)
 {
     const struct it2_model *m = &app->agent.model;
-    return it2_blob_load(m->algo, m->params, m->params_size, buf, cap);
+    int err = it2_blob_load(m->algo, m->params, m->params_size, buf, cap);
+
+    m->params_written(m->net); /* after a refusal too: one sort more */
+    return err;
 }

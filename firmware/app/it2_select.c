@@ -65,6 +65,7 @@ int it2_select_restore(const struct it2_select *sel, struct it2_model *m)
         return IT2_E_NODATA;
     }
     memcpy(m->params, &it2_select_store, m->params_size);
+    m->params_written(m->net);
     return IT2_OK;
 }
 #else

@@ -298,6 +298,12 @@ static void model_scale_rates(void *net, float scale)
     ((struct fnn *)net)->rates = it2_rates_scaled(scale);
 }
 
+/* Nothing is derived from the parameters between calls. */
+static void model_params_written(void *net)
+{
+    (void)net;
+}
+
 void fnn_model(struct fnn *net, struct it2_model *model)
 {
     model->algo = net->algo;
@@ -305,6 +311,7 @@ void fnn_model(struct fnn *net, struct it2_model *model)
     model->forward = model_forward;
     model->update = model_update;
     model->scale_rates = model_scale_rates;
+    model->params_written = model_params_written;
     model->params = &net->p;
     model->params_size = sizeof net->p;
 }

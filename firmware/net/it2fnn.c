@@ -123,6 +123,7 @@ void it2fnn_init(struct it2fnn *net, struct it2_rng *rng)
             net->p.w[k][r] = it2_rng_range(rng, -0.01f, 0.01f);
         km_order_init(net->order[k], IT2_RULES);
     }
+    net->sorted = 0;
     net->rates = (struct it2_rates)IT2_RATES_DEFAULT;
     net->km_algo = IT2_TYPE_REDUCER;
     for (size_t m = 0; m < N_GRADES; m++)
@@ -149,10 +150,32 @@ int it2fnn_fire(struct it2fnn *net, const float x[IT2_N_IN])
     return IT2_OK;
 }
 
+/* net->sorted has a bit per output. */
+typedef char it2fnn_outputs_fit_sorted[IT2_N_OUT <= 32 ? 1 : -1];
+
+void it2fnn_params_written(struct it2fnn *net)
+{
+    net->sorted = 0;
+}
+
+/* order[k] sorted for w[k]. The weights change only in a learning step
+ * (one output's) or from outside (it2fnn_params_written): a greedy step
+ * sorts nothing, a training step one output. A sort of a sorted order
+ * changes nothing, so skipping it leaves every result as it was. */
+static void sort_output(struct it2fnn *net, size_t k)
+{
+    uint32_t bit = (uint32_t)1 << k;
+
+    if (!(net->sorted & bit)) {
+        km_sort(net->p.w[k], net->order[k], IT2_RULES);
+        net->sorted |= bit;
+    }
+}
+
 /* Interval [y_l, y_r] of output k over the last firing. */
 static int reduce(struct it2fnn *net, size_t k, struct km_result *res)
 {
-    km_sort(net->p.w[k], net->order[k], IT2_RULES);
+    sort_output(net, k);
     return km_interval(net->km_algo, net->p.w[k], net->fire_lo,
                        net->fire_hi, net->order[k], IT2_RULES, res);
 }
@@ -168,7 +191,7 @@ int it2fnn_forward(struct it2fnn *net, const float x[IT2_N_IN],
         km_firing_sums(net->fire_lo, net->fire_hi, IT2_RULES, &fired);
     for (size_t k = 0; err == IT2_OK && k < IT2_N_OUT; k++) {
         struct km_result res;
-        km_sort(net->p.w[k], net->order[k], IT2_RULES);
+        sort_output(net, k);
         err = km_interval_fired(net->km_algo, net->p.w[k], net->fire_lo,
                                 net->fire_hi, net->order[k], IT2_RULES,
                                 &fired, &res);
@@ -501,6 +524,7 @@ static void apply_step(struct it2fnn *net, const struct bwd *b,
     float ew = net->rates.w * e;
     float *w = net->p.w[b->k];
 
+    net->sorted &= ~((uint32_t)1 << b->k);
     /* weight_grad by runs; it reads only firings, never w: safe to write
      * as we go. */
     for (size_t n = 0; n < 3; n++) {
@@ -581,6 +605,11 @@ static void model_scale_rates(void *net, float scale)
     ((struct it2fnn *)net)->rates = it2_rates_scaled(scale);
 }
 
+static void model_params_written(void *net)
+{
+    it2fnn_params_written(net);
+}
+
 void it2fnn_model(struct it2fnn *net, struct it2_model *model)
 {
     model->algo = IT2_ALGO_IT2FNN_Q;
@@ -588,6 +617,7 @@ void it2fnn_model(struct it2fnn *net, struct it2_model *model)
     model->forward = model_forward;
     model->update = model_update;
     model->scale_rates = model_scale_rates;
+    model->params_written = model_params_written;
     model->params = &net->p;
     model->params_size = sizeof net->p;
 }

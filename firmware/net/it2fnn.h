@@ -30,6 +30,7 @@ struct it2fnn {
     /* Working state, derived from p; kept between steps for speed and so
      * that no rule-sized array lives on the stack. */
     km_idx_t order[IT2_N_OUT][IT2_RULES]; /* w[k] ascending through order[k] */
+    uint32_t sorted;           /* bit k: order[k] is sorted for w[k] as it is */
     float grade_lo[IT2_N_IN * IT2_SETS]; /* grades of set j of input i at */
     float grade_hi[IT2_N_IN * IT2_SETS]; /*   [i * IT2_SETS + j], last x */
     float fire_lo[IT2_RULES];  /* firing interval of each rule at the last */
@@ -45,7 +46,7 @@ struct it2fnn_grad {
 
 /* Expertise sets (docs/model.md), weights uniform in [-0.01, 0.01) drawn
  * from rng in the order w[0][0], w[0][1], .., the spec's learning rates,
- * EIASC type reduction, identity sort orders, refused = 0. */
+ * EIASC type reduction, identity sort orders (none sorted), refused = 0. */
 void it2fnn_init(struct it2fnn *net, struct it2_rng *rng);
 
 /* Grades of every set and firing interval of every rule at x into
@@ -55,7 +56,12 @@ void it2fnn_init(struct it2fnn *net, struct it2_rng *rng);
  * finite. */
 int it2fnn_fire(struct it2fnn *net, const float x[IT2_N_IN]);
 
-/* Q of every output at x. Fires the rules and re-sorts every order[k].
+/* Tell net that net->p was written from outside its calls: every order[k]
+ * is sorted afresh at its next use. (The model interface's params_written.) */
+void it2fnn_params_written(struct it2fnn *net);
+
+/* Q of every output at x. Fires the rules and sorts every order[k] whose
+ * w[k] changed since its last sort.
  * Returns IT2_OK; IT2_E_RANGE for a non-finite x (or weights so large
  * that the type reduction's sums overflow); IT2_E_NOFIRE when no rule
  * fires at all (x far outside every set); q is then unspecified. */

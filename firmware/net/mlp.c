@@ -186,6 +186,12 @@ static void model_scale_rates(void *net, float scale)
     ((struct mlp *)net)->rate = MLP_ETA * scale;
 }
 
+/* Nothing is derived from the parameters between calls. */
+static void model_params_written(void *net)
+{
+    (void)net;
+}
+
 void mlp_model(struct mlp *net, struct it2_model *model)
 {
     model->algo = IT2_ALGO_BP_Q;
@@ -193,6 +199,7 @@ void mlp_model(struct mlp *net, struct it2_model *model)
     model->forward = model_forward;
     model->update = model_update;
     model->scale_rates = model_scale_rates;
+    model->params_written = model_params_written;
     model->params = &net->p;
     model->params_size = sizeof net->p;
 }

@@ -379,6 +379,15 @@ static void test_saved_parameters_load_back(void **state)
     assert_float_equal(model_store.b[1], 0.75f, 0.0f);
 }
 
+static void test_a_load_tells_the_model_its_parameters_were_written(void **state)
+{
+    static uint8_t buf[IT2_BLOB_SIZE(sizeof model_store.b + sizeof model_store.w)];
+    assert_int_equal(it2_app_save(&app, buf, sizeof buf), IT2_OK);
+    assert_int_equal(model_store.n_written, 0);
+    assert_int_equal(it2_app_load(&app, buf, sizeof buf), IT2_OK);
+    assert_int_equal(model_store.n_written, 1);
+}
+
 static void test_corrupt_stored_parameters_are_refused_and_kept(void **state)
 {
     static uint8_t buf[IT2_BLOB_SIZE(sizeof model_store.b + sizeof model_store.w)];
@@ -448,6 +457,7 @@ int main(void)
         T(test_lost_peer_stops_the_motors_and_reports),
         T(test_corrupt_message_is_skipped_and_the_loop_goes_on),
         T(test_saved_parameters_load_back),
+        T(test_a_load_tells_the_model_its_parameters_were_written),
         T(test_corrupt_stored_parameters_are_refused_and_kept),
         T(test_nothing_stored_loads_as_no_data),
         T(test_following_a_boundary_drives_by_its_rule_and_learns_nothing),

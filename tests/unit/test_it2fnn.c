@@ -45,6 +45,7 @@ static void randomise(struct it2_rng *rng)
     for (size_t k = 0; k < IT2_N_OUT; k++)
         for (size_t r = 0; r < IT2_RULES; r++)
             net.p.w[k][r] = it2_rng_range(rng, -1.0f, 1.0f);
+    it2fnn_params_written(&net);
 }
 
 static void random_x(struct it2_rng *rng, float x[IT2_N_IN])
@@ -572,6 +573,59 @@ static void test_model_binding_calls_the_network(void **state)
     check_binding(&m, IT2_ALGO_IT2FNN_Q, &net, &net.p, sizeof net.p, 1u, 0.5f);
 }
 
+/* Q at x of a network holding net's parameters and nothing derived from
+ * them (fresh sort orders). */
+static void fresh_forward(const float x[IT2_N_IN], float q[IT2_N_OUT])
+{
+    static struct it2fnn fresh;
+    struct it2_rng rng;
+    it2_rng_seed(&rng, 1u);
+    it2fnn_init(&fresh, &rng);
+    fresh.p = net.p;
+    assert_int_equal(it2fnn_forward(&fresh, x, q), IT2_OK);
+}
+
+/* 1 if w[k] is no longer ascending through the order its last sort left. */
+static int out_of_its_order(size_t k)
+{
+    for (size_t p = 1; p < IT2_RULES; p++)
+        if (net.p.w[k][net.order[k][p]] < net.p.w[k][net.order[k][p - 1]])
+            return 1;
+    return 0;
+}
+
+static void test_a_learning_step_has_its_output_sorted_afresh_at_the_next_forward(void **state)
+{
+    struct it2_rng rng;
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], want[IT2_N_OUT], e;
+    it2_rng_seed(&rng, 23u);
+    init(23u);
+    randomise(&rng);
+    assert_int_equal(it2fnn_forward(&net, x, q), IT2_OK);
+    assert_int_equal(it2fnn_update(&net, x, 2, q[2] + 50.0f, &e), IT2_OK);
+    assert_true(out_of_its_order(2)); /* else this case proves nothing */
+    assert_int_equal(it2fnn_forward(&net, x, q), IT2_OK);
+    fresh_forward(x, want);
+    assert_memory_equal(q, want, sizeof q);
+}
+
+static void test_weights_written_from_outside_are_sorted_afresh_once_the_net_is_told(void **state)
+{
+    struct it2_rng rng;
+    float x[IT2_N_IN] = {0.2f, 0.5f, 0.9f, 0.3f}, q[IT2_N_OUT], want[IT2_N_OUT];
+    it2_rng_seed(&rng, 24u);
+    init(24u);
+    randomise(&rng);
+    assert_int_equal(it2fnn_forward(&net, x, q), IT2_OK);
+    for (size_t k = 0; k < IT2_N_OUT; k++)
+        for (size_t r = 0; r < IT2_RULES; r++)
+            net.p.w[k][r] = -net.p.w[k][r]; /* every order reversed */
+    it2fnn_params_written(&net);
+    assert_int_equal(it2fnn_forward(&net, x, q), IT2_OK);
+    fresh_forward(x, want);
+    assert_memory_equal(q, want, sizeof q);
+}
+
 static void test_scaled_rates_take_a_proportionally_smaller_step(void **state)
 {
     struct it2_model m;
@@ -582,6 +636,7 @@ static void test_scaled_rates_take_a_proportionally_smaller_step(void **state)
     assert_int_equal(m.update(m.net, x, 2, 1.0f, &e), IT2_OK);
     struct it2fnn_params full = net.p;
     net.p = before;
+    m.params_written(m.net);
     m.scale_rates(m.net, 0.25f);
     assert_float_equal(net.rates.w, 0.25f * IT2_ETA_W, 0.0f);
     assert_float_equal(net.rates.sigma_min, IT2_SIGMA_FLOOR, 0.0f);
@@ -597,6 +652,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_sets_are_the_expertise_sets),
+        cmocka_unit_test(test_a_learning_step_has_its_output_sorted_afresh_at_the_next_forward),
+        cmocka_unit_test(test_weights_written_from_outside_are_sorted_afresh_once_the_net_is_told),
         cmocka_unit_test(test_init_weights_are_uniform_within_a_hundredth),
         cmocka_unit_test(test_init_sets_the_spec_rates_and_clears_the_counter),
         cmocka_unit_test(test_same_seed_gives_identical_parameters),

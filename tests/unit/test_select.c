@@ -54,6 +54,16 @@ static void test_an_evaluation_at_the_goal_is_kept(void **state)
     assert_int_equal(sel.episode, 4);
 }
 
+static void test_a_restore_tells_the_model_its_parameters_were_written(void **state)
+{
+    assert_int_equal(it2_select_restore(&sel, &model), IT2_E_NODATA);
+    assert_int_equal(model_store.n_written, 0);
+    set_bias(1.0f);
+    it2_select_offer(&sel, &model, 1, 300, 4);
+    assert_int_equal(it2_select_restore(&sel, &model), IT2_OK);
+    assert_int_equal(model_store.n_written, 1);
+}
+
 static void test_an_evaluation_short_of_the_goal_is_never_kept(void **state)
 {
     set_bias(1.0f);
@@ -239,6 +249,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         T(test_an_evaluation_at_the_goal_is_kept),
+        T(test_a_restore_tells_the_model_its_parameters_were_written),
         T(test_an_evaluation_short_of_the_goal_is_never_kept),
         T(test_fewer_steps_to_the_goal_replace_the_snapshot),
         T(test_a_tie_or_more_steps_keep_the_earlier),

@@ -67,6 +67,8 @@ void check_binding(const struct it2_model *m, enum it2_algo algo,
     assert_ptr_equal(m->net, net);
     assert_ptr_equal(m->params, params);
     assert_int_equal(m->params_size, params_size);
+    assert_non_null(m->params_written);
+    m->params_written(m->net);
     assert_int_equal(m->forward(m->net, x_mid, q), IT2_OK);
     assert_int_equal(m->update(m->net, x_mid, a, q[a] + delta, &e), IT2_OK);
     assert_true(e == delta);

@@ -38,6 +38,11 @@ static int stub_update(void *net, const float x[IT2_N_IN], unsigned a,
     return IT2_OK;
 }
 
+static void stub_params_written(void *net)
+{
+    ((struct stub_model *)net)->n_written++;
+}
+
 static void stub_scale_rates(void *net, float scale)
 {
     struct stub_model *m = net;
@@ -60,4 +65,5 @@ void stub_model_init(struct stub_model *m, const float b[IT2_N_OUT],
     model->forward = stub_forward;
     model->update = stub_update;
     model->scale_rates = stub_scale_rates;
+    model->params_written = stub_params_written;
 }

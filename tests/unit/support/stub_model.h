@@ -16,6 +16,7 @@ struct stub_model {
     float last_x[IT2_N_IN];
     unsigned n_scales;     /* scale_rates calls */
     float last_scale;      /* argument of the last one */
+    unsigned n_written;    /* params_written calls */
 };
 
 /* Biases b (may be NULL for zeros), zero weights, rate 0.1. */
