@@ -100,7 +100,8 @@ bench-km-identity: $(FW_LIB) ## firmware/km against KM_REF=<rev>, bit for bit, o
 	@mkdir -p $(KM_ID_DIR)/ref/km
 	@git show $(KM_REF):firmware/km/km.c > $(KM_ID_DIR)/ref/km/km.c
 	@git show $(KM_REF):firmware/km/km.h > $(KM_ID_DIR)/ref/km/km.h
-	$(CC) -I$(KM_ID_DIR)/ref $(HOST_CFLAGS) -Dkm_interval=ref_km_interval -c \
+	$(CC) -I$(KM_ID_DIR)/ref $(HOST_CFLAGS) -Dkm_interval=ref_km_interval \
+	  -Dkm_firing_sums=ref_km_firing_sums -Dkm_interval_fired=ref_km_interval_fired -c \
 	  $(KM_ID_DIR)/ref/km/km.c -o $(KM_ID_DIR)/ref_km.o
 	$(CC) $(HOST_C99_CFLAGS) $(FW_INC) -Itests/unit -Itests/unit/support tests/bench/km_identity.c \
 	  tests/unit/support/km_brute.c $(KM_ID_DIR)/ref_km.o $(FW_LIB) -lm -o $(KM_ID_DIR)/km_identity

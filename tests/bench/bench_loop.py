@@ -10,7 +10,12 @@
   loop       the closed loop: tools/experiment, it2sim and it2nav run
              (IT2FNN-Q, default map, --episodes, seed 1), frames per second
              of wall time (every training and evaluation step is a frame;
-             the wall time includes starting both programs).
+             the wall time includes starting both programs);
+  steady     the same loop without its start and end: the frames and the
+             wall time of that run less those of the same run with
+             --episodes 0 (start, the greedy run, the results written),
+             timed beside it. The ping-pong's rate, too, is taken within
+             one run of its programs.
 
     bench_loop.py --pingpong BIN --sim BIN --json FILE [--reps R] [--episodes N]
 
@@ -46,6 +51,20 @@ def sizes():
         return 128, 64
 
 
+def experiment(episodes):
+    """(frames, wall seconds) of one tools/experiment run."""
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.monotonic()
+        subprocess.run([os.path.join(ROOT, "tools/experiment"), "--map", "maps/default.json",
+                        "--algo", "it2fnn-q", "--episodes", str(episodes), "--seed", "1",
+                        "--out", d, "--quiet"], capture_output=True, text=True,
+                       timeout=900, cwd=ROOT, check=True)
+        dt = time.monotonic() - t0
+        with open(os.path.join(d, "result.json")) as f:
+            res = json.load(f)
+    return sum(e["steps"] for e in res["episodes"]) + res["eval"]["steps"], dt
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--pingpong", required=True)
@@ -79,27 +98,24 @@ def main():
     row.update(quantiles(sim))
     rows.append(row)
 
-    loop, frames = [], 0
+    loop, steady, frames = [], [], 0
     for _ in range(a.reps):
-        with tempfile.TemporaryDirectory() as d:
-            t0 = time.monotonic()
-            subprocess.run([os.path.join(ROOT, "tools/experiment"), "--map", "maps/default.json",
-                            "--algo", "it2fnn-q", "--episodes", str(a.episodes), "--seed", "1",
-                            "--out", d, "--quiet"], capture_output=True, text=True,
-                           timeout=900, cwd=ROOT, check=True)
-            dt = time.monotonic() - t0
-            with open(os.path.join(d, "result.json")) as f:
-                res = json.load(f)
-            frames = sum(e["steps"] for e in res["episodes"]) + res["eval"]["steps"]
-            loop.append(frames / dt)
+        frames, dt = experiment(a.episodes)
+        frames0, dt0 = experiment(0)
+        loop.append(frames / dt)
+        steady.append((frames - frames0) / (dt - dt0))
     row = {"section": "loop", "name": "closed_loop_it2fnn_q", "n": a.episodes, "unit": "per_s",
            "frames": frames}
     row.update(quantiles(loop))
     rows.append(row)
+    row = {"section": "loop", "name": "closed_loop_it2fnn_q_steady", "n": a.episodes,
+           "unit": "per_s", "frames": frames - frames0}
+    row.update(quantiles(steady))
+    rows.append(row)
 
     print("loop rates (median [min, max] of %d reps; per second of wall time):" % a.reps)
     for r in rows:
-        print("  %-24s %8.0f [%6.0f, %6.0f]" % (r["name"], r["median"], r["min"], r["max"]))
+        print("  %-28s %8.0f [%6.0f, %6.0f]" % (r["name"], r["median"], r["min"], r["max"]))
     with open(a.json, "w") as f:
         json.dump({"reps": a.reps, "rows": rows}, f, indent=1)
     return 0

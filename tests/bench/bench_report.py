@@ -230,19 +230,26 @@ def main():
         p("loop rates, per second of wall time (median [min, max])")
         names = {"lcm_pingpong": "bare LCM ping-pong, round trips",
                  "sim_trivial_responder": "it2sim + trivial responder, steps",
-                 "closed_loop_it2fnn_q": "it2sim + it2nav (IT2FNN-Q), frames"}
-        for k in ("lcm_pingpong", "sim_trivial_responder", "closed_loop_it2fnn_q"):
+                 "closed_loop_it2fnn_q": "it2sim + it2nav (IT2FNN-Q), frames",
+                 "closed_loop_it2fnn_q_steady": "the same, start and end left out, frames"}
+        kinds = ("sim_trivial_responder", "closed_loop_it2fnn_q", "closed_loop_it2fnn_q_steady")
+        for k in ("lcm_pingpong",) + kinds:
             r = loops.get(k)
             if r:
-                p("  %-38s %8.0f [%6.0f, %6.0f]" % (names[k], r["median"], r["min"], r["max"]))
+                p("  %-42s %8.0f [%6.0f, %6.0f]" % (names[k], r["median"], r["min"], r["max"]))
         pp = loops.get("lcm_pingpong")
-        for k in ("sim_trivial_responder", "closed_loop_it2fnn_q"):
+        for k in kinds:
             r = loops.get(k)
             if pp and r:
                 v = r["median"] / pp["median"]
                 res["ratios"].append({"n": 0, "name": k + "/lcm_pingpong", "median": v,
                                       "min": r["min"] / pp["max"], "max": r["max"] / pp["min"]})
-                p("  %s / ping-pong: %.2f" % (names[k].split(",")[0], v))
+                p("  %s / ping-pong: %.2f" % (names[k].rsplit(",", 1)[0], v))
+        st = loops.get("closed_loop_it2fnn_q_steady")
+        if pp and st:
+            v = st["median"] / pp["median"]
+            res["targets"].append({"target": "closed loop >= 0.9 x bare LCM ping-pong", "n": "steady",
+                                   "value": v, "limit": 0.9, "met": v >= 0.9})
     if res["targets"]:
         p("")
         p("targets")
