@@ -174,4 +174,8 @@ test-build-mcu: $(TESTS_MCU)
 
 # Keep test objects: they are intermediates of the pattern rule above.
 .SECONDARY:
--include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+# The dependency files of this build's own trees only: a walk of all of
+# $(BUILD) also read those of builds nested in it (build/asan, ...) and went
+# through the venv and every sweep's results, which took most of the
+# Makefile's parse (0.27 of 0.40 s, read twice per `make run`).
+-include $(shell find $(wildcard $(addprefix $(BUILD)/,host mcu bench fuzz)) -name '*.d' 2>/dev/null)

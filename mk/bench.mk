@@ -7,6 +7,9 @@
 #   make bench                  table on stdout, build/bench/bench.json
 #   make bench BENCH_REPS=31    more repetitions per row (default 15)
 #   make bench BENCH_SIM=0      without the loop-rate rows (LCM, simulator, closed loop)
+#   make bench BENCH_SYSTEM=0   without the whole-program rows (MCU steps, make run,
+#                               make pil, the 30 x 3 sweep: about 4 minutes)
+#   make bench BENCH_SWEEP=0    those rows without the sweep
 
 BENCH_DIR   := $(BUILD)/bench
 BENCH_REPS  ?= 15
@@ -22,6 +25,12 @@ BENCH_HOST_SRCS := tests/bench/bench_host.c tests/bench/bench_km.c \
 BENCH_PINGPONG := $(BENCH_DIR)/lcm_pingpong
 BENCH_LOOP_DEPS := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_PINGPONG) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) lcm-net)
 BENCH_LOOP_JSON := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_DIR)/loop.json)
+
+# The whole-program rows (bench_system.py): `make size`'s QEMU bench, then
+# make run, make pil and a sweep, timed.
+BENCH_SYSTEM ?= 1
+BENCH_SWEEP  ?= 1
+BENCH_SYSTEM_JSON := $(if $(filter 1,$(BENCH_SYSTEM)),$(BENCH_DIR)/system.json)
 
 $(BENCH_PINGPONG): tests/bench/lcm_pingpong.c $(LCM_STAMP)
 	@mkdir -p $(@D)
@@ -77,9 +86,14 @@ bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's
 	  --json $(BENCH_DIR)/pyit2fls.json && \
 	$(if $(BENCH_LOOP_JSON),PYTHONPATH=$(LCM_PY_DIR) $(VENV_PY) tests/bench/bench_loop.py \
 	  --pingpong $(BENCH_PINGPONG) --sim $(SIM) --json $(BENCH_LOOP_JSON) --reps 5 --episodes 50 &&) \
+	$(if $(BENCH_SYSTEM_JSON),$(MAKE) --no-print-directory size > $(BENCH_DIR)/size.txt && \
+	  tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(BENCH_DIR)/mcu.json \
+	    > /dev/null && \
+	  $(VENV_PY) tests/bench/bench_system.py --mcu $(BENCH_DIR)/mcu.json --json $(BENCH_SYSTEM_JSON) \
+	    $(if $(filter 1,$(BENCH_SWEEP)),,--no-sweep) &&) \
 	$(VENV_PY) tests/bench/bench_report.py --out $(BENCH_DIR)/bench.json --bench-bin $(BENCH_HOST) \
 	  --load-before "$$load" $(BENCH_DIR)/host.json $(BENCH_SETS:%=$(BENCH_DIR)/sets%/rules.json) \
-	  $(BENCH_DIR)/pyit2fls.json $(BENCH_LOOP_JSON)
+	  $(BENCH_DIR)/pyit2fls.json $(BENCH_LOOP_JSON) $(BENCH_SYSTEM_JSON)
 
 $(PYIT2FLS_STAMP): $(LCM_STAMP)
 	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input 'pyit2fls==$(PYIT2FLS_VERSION)'

@@ -37,6 +37,56 @@ def find(rows, section, name, n=None):
     return None
 
 
+# The issue's budgets for the whole-program rows (bench_system.py).
+MCU_BUDGET = {"train": 40000.0, "eval": 10000.0}
+MAKE_RUN_S = 2.5
+PIL_SPEEDUP = 3.0
+PIL_BEFORE_MS = 5.91  # docs/mcu.md: make pil over the UART alone, tree 4c1e6b3
+
+
+def system_rows(rows, res, p):
+    """The MCU's instructions per step, make run, make pil and the sweep."""
+    mcu = {r["name"]: r for r in rows if r["section"] == "mcu"}
+    wall = {r["name"]: r for r in rows if r["section"] == "wall"}
+    if mcu:
+        p("")
+        p("Cortex-M4F control step, instructions (make size: QEMU -icount shift=0), mean [min, max]")
+        for k, label in (("train", "training (choose + learn)"), ("eval", "greedy (choose, shield)")):
+            r = mcu.get(k)
+            if r:
+                v = r["mean"] / MCU_BUDGET[k]
+                p("  %-28s %8.0f [%6.0f, %6.0f]   / budget %.0f: %.2f" % (
+                    label, r["mean"], r["min"], r["max"], MCU_BUDGET[k], v))
+                res["targets"].append({"target": "MCU %s step mean <= %.0f instructions" % (k, MCU_BUDGET[k]),
+                                       "n": k, "value": r["mean"], "limit": MCU_BUDGET[k],
+                                       "met": r["mean"] <= MCU_BUDGET[k]})
+    if wall:
+        p("")
+        p("whole programs, wall time")
+    r = wall.get("make_run")
+    if r:
+        p("  make run (built, warm)                     %6.2f s [%5.2f, %5.2f] of %d; / %.1f s: %.2f" % (
+            r["median"], r["min"], r["max"], r["reps"], MAKE_RUN_S, r["median"] / MAKE_RUN_S))
+        res["targets"].append({"target": "make run <= %.1f s" % MAKE_RUN_S, "n": "warm",
+                               "value": r["median"], "limit": MAKE_RUN_S,
+                               "met": r["median"] <= MAKE_RUN_S})
+    r = wall.get("pil")
+    if r:
+        speedup = PIL_BEFORE_MS / r["median"]
+        p("  make pil, firmware in QEMU                 %6.2f ms per step (%d steps); host, same run %.3f ms: "
+          "%.1f x the host" % (r["median"], r["steps"], r["host_ms_per_step"],
+                               r["median"] / r["host_ms_per_step"]))
+        p("    against %.2f ms per step before the Ethernet path (docs/mcu.md): %.1f x faster" % (
+            PIL_BEFORE_MS, speedup))
+        res["targets"].append({"target": "PIL >= %.0f x faster than %.2f ms/step" % (PIL_SPEEDUP, PIL_BEFORE_MS),
+                               "n": "pil", "value": speedup, "limit": PIL_SPEEDUP,
+                               "met": speedup >= PIL_SPEEDUP})
+    r = wall.get("sweep_30x3")
+    if r:
+        p("  tools/sweep, 30 seeds x 3 algorithms, 100 episodes, --jobs 2: %.0f s (%.1f s per run)" % (
+            r["median"], r["median"] / r["runs"]))
+
+
 def cpu_mhz():
     try:
         with open("/proc/cpuinfo") as f:
@@ -250,6 +300,7 @@ def main():
             v = st["median"] / pp["median"]
             res["targets"].append({"target": "closed loop >= 0.9 x bare LCM ping-pong", "n": "steady",
                                    "value": v, "limit": 0.9, "met": v >= 0.9})
+    system_rows(rows, res, p)
     if res["targets"]:
         p("")
         p("targets")

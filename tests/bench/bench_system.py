@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Whole-program rows of `make bench` (docs/performance.md), in one run:
+
+  mcu     instructions per control step on the Cortex-M4F, from `make size`'s
+          QEMU bench (--mcu FILE: tools/mcu-bench-report's --json);
+  run     `make run`'s wall time, built and warm (the median of --reps);
+  pil     `make pil`'s run: ms per control step of the firmware in QEMU and
+          of the same run on the host (tools/pil's and tools/experiment's
+          wall time over their frames), both taken here;
+  sweep   wall time of a 30-seed x 3-algorithm sweep of 100 episodes on the
+          default map (tools/sweep, --jobs 2, into a fresh directory), once;
+          --no-sweep leaves it out (about 3 minutes on 2 cores).
+
+    bench_system.py --mcu FILE --json FILE [--reps R] [--no-sweep]
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def timed(cmd, **kw):
+    """(wall seconds, stdout + stderr) of cmd run from the root; exits on failure."""
+    t0 = time.monotonic()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=1800, **kw)
+    dt = time.monotonic() - t0
+    if p.returncode != 0:
+        sys.exit("error: bench_system: %s exited %d:\n%s%s" % (" ".join(cmd), p.returncode,
+                                                              p.stdout, p.stderr))
+    return dt, p.stdout + p.stderr
+
+
+def spread(values):
+    return {"median": statistics.median(values), "min": min(values), "max": max(values),
+            "reps": len(values)}
+
+
+def frames_of(result_path):
+    with open(result_path) as f:
+        r = json.load(f)
+    return sum(e["steps"] for e in r["episodes"]) + r["eval"]["steps"]
+
+
+def mcu_rows(path):
+    with open(path) as f:
+        ins = json.load(f)["instructions"]
+    return [{"section": "mcu", "name": k, "unit": "instructions", **ins[k]}
+            for k in ("train", "eval") if k in ins]
+
+
+def run_row(reps):
+    make = ["make", "--no-print-directory"]
+    timed(make + ["run"])  # built and warm before the timed ones
+    return {"section": "wall", "name": "make_run", "unit": "s",
+            **spread([timed(make + ["run"])[0] for _ in range(reps)])}
+
+
+def pil_row():
+    with tempfile.TemporaryDirectory() as d:
+        dt, out = timed(["make", "--no-print-directory", "pil", "PIL_DIR=" + d])
+        m = re.search(r"(\d+) steps in ([0-9.]+) s \(([0-9.]+) ms per step\)", out)
+        if not m:
+            sys.exit("error: bench_system: no 'ms per step' in make pil's output:\n" + out)
+        sil = os.path.join(d, "sil")
+        host_dt, _ = timed([os.path.join(ROOT, "tools/experiment"), "--map", "maps/default.json",
+                            "--algo", "it2fnn-q", "--episodes", "3", "--seed", "1", "--noise", "0",
+                            "--out", sil, "--quiet"])
+        host_ms = 1000.0 * host_dt / frames_of(os.path.join(sil, "result.json"))
+    return {"section": "wall", "name": "pil", "unit": "ms_per_step", "median": float(m.group(3)),
+            "steps": int(m.group(1)), "host_ms_per_step": host_ms, "make_pil_s": dt}
+
+
+def sweep_row():
+    d = tempfile.mkdtemp(prefix="it2-bench-sweep-")
+    try:
+        dt, _ = timed([os.path.join(ROOT, "tools/sweep"), "--algos", "it2fnn-q,fnn-q,bp-q",
+                       "--seeds", "1-30", "--maps", "maps/default.json", "--episodes", "100",
+                       "--noise", "0", "--jobs", "2", "--out", d])
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+    return {"section": "wall", "name": "sweep_30x3", "unit": "s", "median": dt, "runs": 90}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--mcu", required=True)
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--no-sweep", action="store_true")
+    a = ap.parse_args()
+    rows = mcu_rows(a.mcu) + [run_row(a.reps), pil_row()]
+    if not a.no_sweep:
+        rows.append(sweep_row())
+    with open(a.json, "w") as f:
+        json.dump({"rows": rows}, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
