@@ -7,6 +7,9 @@
 #define IT2_SHIELD_RADIUS_M ((float)HAL_ROBOT_RADIUS_M)
 /* Points of an action's arc tested: the ends of 4 equal parts of the period. */
 #define IT2_SHIELD_SAMPLES 4u
+/* Beyond the step and the kept distance, so far past float rounding that
+ * a point left out is farther than `keep` from every point of any arc. */
+#define IT2_SHIELD_REACH_SLACK_M 0.01f
 
 void it2_shield_cfg_default(struct it2_shield_cfg *cfg)
 {
@@ -30,7 +33,7 @@ void it2_shield_reset(struct it2_shield *sh)
     sh->loiter = IT2_N_OUT;
 }
 
-/* The obstacle points the beams saw, in the robot frame. */
+/* The obstacle points the beams saw within reach, in the robot frame. */
 struct it2_shield_points {
     float x[HAL_BEAMS];
     float y[HAL_BEAMS];
@@ -38,11 +41,11 @@ struct it2_shield_points {
 };
 
 static void it2_shield_seen(const struct it2_shield *sh, const float ranges[HAL_BEAMS],
-                            float range_max, struct it2_shield_points *pts)
+                            float range_max, float reach, struct it2_shield_points *pts)
 {
     pts->n = 0;
     for (unsigned i = 0; i < HAL_BEAMS; i++) {
-        if (ranges[i] < range_max) { /* else the beam saw nothing */
+        if (ranges[i] < range_max && ranges[i] <= reach) { /* else saw nothing, or nothing near */
             pts->x[pts->n] = ranges[i] * sh->beam_cos[i];
             pts->y[pts->n] = ranges[i] * sh->beam_sin[i];
             pts->n++;
@@ -89,15 +92,20 @@ unsigned it2_shield_filter(struct it2_shield *sh, const float ranges[HAL_BEAMS],
     if (!(sh->cfg.margin_m > 0.0f)) {
         return chosen;
     }
-    struct it2_shield_points pts;
-    it2_shield_seen(sh, ranges, range_max, &pts);
-    if (pts.n == 0u) {
-        sh->loiter = IT2_N_OUT;
-        return chosen; /* nothing in sight */
-    }
     const float keep = IT2_SHIELD_RADIUS_M + sh->cfg.margin_m;
     const float keep2 = keep * keep;
     const float step_m = speed * IT2_DT_S;
+    /* Every arc stays within step_m of the robot, so a point farther than
+     * step_m + keep is farther than keep from all of it: it changes no
+     * test below (each asks whether a sweep keeps `keep`, and compares
+     * sweeps exactly only when they do not; the nearest point now is then
+     * within reach too). Left out, it costs no distance. */
+    struct it2_shield_points pts;
+    it2_shield_seen(sh, ranges, range_max, step_m + keep + IT2_SHIELD_REACH_SLACK_M, &pts);
+    if (pts.n == 0u) {
+        sh->loiter = IT2_N_OUT;
+        return chosen; /* nothing within reach */
+    }
     /* The chosen action's sweep first: nearly always it is admissible
      * (keeps the margin, or at least gets no nearer) and the others' sweeps,
      * four fifths of the work, are never needed. */

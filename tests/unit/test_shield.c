@@ -77,6 +77,20 @@ static void test_a_move_into_the_margin_is_vetoed_for_the_best_admissible_q(void
     assert_int_equal(sh.vetoes, 1);
 }
 
+/* Straight ahead at 2 m/s (0.2 m a step) ends 0.295 m from a point 0.495 m
+ * ahead: inside 0.2 + 0.1, though the point is beyond the margin now. */
+static void test_a_point_a_step_and_a_margin_ahead_still_vetoes_the_step_onto_it(void **state)
+{
+    (void)state;
+    struct it2_shield sh = shield(0.1f);
+    float r[HAL_BEAMS];
+    open_space(r);
+    r[HAL_BEAMS / 2] = 0.495f;
+    const float q[IT2_N_OUT] = { 0.0f, 0.0f, 1.0f, 0.0f, 0.0f };
+    assert_int_not_equal(it2_shield_filter(&sh, r, D, 2.0f, q, STRAIGHT), STRAIGHT);
+    assert_int_equal(sh.vetoes, 1);
+}
+
 static void test_a_move_that_keeps_the_margin_passes(void **state)
 {
     (void)state;
@@ -192,6 +206,7 @@ int main(void)
         cmocka_unit_test(test_off_it_passes_every_action),
         cmocka_unit_test(test_in_open_space_it_passes_every_action),
         cmocka_unit_test(test_a_move_into_the_margin_is_vetoed_for_the_best_admissible_q),
+        cmocka_unit_test(test_a_point_a_step_and_a_margin_ahead_still_vetoes_the_step_onto_it),
         cmocka_unit_test(test_a_move_that_keeps_the_margin_passes),
         cmocka_unit_test(test_a_slower_robot_may_turn_where_a_fast_one_may_not),
         cmocka_unit_test(test_inside_the_margin_only_moves_that_close_in_are_vetoed),
