@@ -88,6 +88,13 @@
 #define KM_MAX_ITER (KM_MAX_RULES + 2)
 #endif
 
+/* 1: km_interval has KM and EKM besides EIASC. 0: EIASC alone, the other
+ * two refused as IT2_E_INVAL: the MCU images are built so (2.7 KB less
+ * text), as their network runs IT2_TYPE_REDUCER, EIASC, only. */
+#ifndef KM_WITH_ITERATIVE
+#define KM_WITH_ITERATIVE 1
+#endif
+
 /* The robot's geometry, beams and control period are hal.h's (HAL_*),
  * shared with the simulator and the tools; the sensor range D comes with
  * every frame. The controller's own constants: */

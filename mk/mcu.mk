@@ -46,6 +46,13 @@ MCU_BASE_OBJS := $(MCU_BOARD_OBJS) $(MCU_HAL_OBJS)
 MCU_MAIN_OBJ  := $(MCU)/obj/hal/mcu/main.o
 MCU_ELF       := $(MCU)/it2nav.elf
 
+# The images' type reduction: EIASC alone (KM_WITH_ITERATIVE=0, it2_config.h),
+# since their network runs IT2_TYPE_REDUCER only; linked before the library,
+# it defines all of km.c, so the library's km.o (KM, EKM and EIASC, for the
+# golden, board and reset tests) never comes in. Outside $(MCU)/obj: the
+# stack analysis takes km.c's frames from the library's build, a bound.
+MCU_KM_IMAGE := $(MCU)/image-obj/firmware/km/km.o
+
 # Every .ci (call graph with frame sizes) of the firmware image.
 MCU_IMAGE_OBJS := $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_FW_OBJS)
 
@@ -73,9 +80,13 @@ $(MCU_FW_LIB): $(MCU_FW_OBJS)
 	@mkdir -p $(@D)
 	rm -f $@ && $(MCU_AR) rcs $@ $^
 
-$(MCU_ELF): $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_KM_IMAGE): firmware/km/km.c | mcu-deps
+	@mkdir -p $(@D)
+	$(MCU_CC) $(MCU_CFLAGS) -DKM_WITH_ITERATIVE=0 $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(MCU_ELF): $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
 	$(MCU_CC) $(MCU_LDFLAGS) -Wl,-Map=$(MCU)/it2nav.map $(MCU_MAIN_OBJ) \
-	  $(MCU_BASE_OBJS) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
 
 $(MCU)/%.bin: $(MCU)/%.elf
 	$(MCU_OBJCOPY) -O binary $< $@
@@ -208,10 +219,10 @@ TESTS_MCU += $(MCU_TESTS)/check_mcu_link $(MCU_TESTS)/check_mcu_size \
 # shift=0 makes the board clock count instructions (1 per ns).
 BENCH_OBJS := $(MCU)/obj/tests/mcu/bench.o $(MCU)/obj/tests/mcu/mcu_harness.o \
 	$(MCU_BOARD_OBJS) $(MCU)/obj/hal/mcu/mcu_stack.o $(MCU)/obj/hal/mcu/semihost.o
-$(MCU_TESTS)/bench.elf: $(BENCH_OBJS) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_TESTS)/bench.elf: $(BENCH_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_LDFLAGS) -Wl,-Map=$(MCU_TESTS)/bench.map $(BENCH_OBJS) \
-	  $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
 
 size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructions per control step (QEMU)
 	@$(MAKE) --no-print-directory $(MCU_ELF) $(MCU_TESTS)/bench.elf >/dev/null
@@ -255,19 +266,19 @@ pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 PARAMS
 # The firmware image with one control step that hangs (tests/mcu/hang_hook.c
 # wraps it2_app_step), for test_pil.sh's watchdog run.
 MCU_HANG_ELF := $(MCU_TESTS)/it2nav_hang.elf
-$(MCU_HANG_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_HANG_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_LDFLAGS) -Xlinker --wrap=it2_app_step -Wl,-Map=$(MCU_TESTS)/it2nav_hang.map \
-	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
 
 # The firmware image whose 40th control step loses the power: .noinit
 # cleared, the core reset (tests/mcu/power_hook.c), for test_pil.sh's
 # power-loss run.
 MCU_POWER_ELF := $(MCU_TESTS)/it2nav_power.elf
-$(MCU_POWER_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_POWER_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_LDFLAGS) -Xlinker --wrap=it2_app_step -Wl,-Map=$(MCU_TESTS)/it2nav_power.map \
-	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
 
 # In `make test-mcu`: short runs on a small room, MCU against host, with
 # line faults, the image that hangs once (no comparison), a host-trained

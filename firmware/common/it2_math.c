@@ -12,13 +12,6 @@
 #define IT2_EXP_MAX 88.7228317f           /* largest x with a finite result */
 #define IT2_EXP_MIN (-103.972076f)        /* below this e^x rounds to 0 */
 
-int it2_isfinite(float x)
-{
-    uint32_t u;
-    memcpy(&u, &x, sizeof u);
-    return (u & 0x7f800000u) != 0x7f800000u;
-}
-
 static float it2_pow2i(int k)
 {
     uint32_t u = (uint32_t)(k + 127) << 23;  /* k in -126..127 */

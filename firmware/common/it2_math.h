@@ -4,6 +4,9 @@
 #ifndef IT2_MATH_H
 #define IT2_MATH_H
 
+#include <stdint.h>
+#include <string.h>
+
 /* e^x, within 2 ulp over the float range; 0 below -103.97, +inf above 88.72,
  * NaN for NaN. */
 float it2_expf(float x);
@@ -21,7 +24,13 @@ void it2_sincosf(float x, float *s, float *c);
  * negative or subnormal x (the callers pass sums of squares of metres). */
 float it2_sqrtf(float x);
 
-/* 1 if x is neither infinite nor NaN, else 0. */
-int it2_isfinite(float x);
+/* 1 if x is neither infinite nor NaN, else 0. Inline: the control step
+ * tests every input and range with it. */
+static inline int it2_isfinite(float x)
+{
+    uint32_t u;
+    memcpy(&u, &x, sizeof u);
+    return (u & 0x7f800000u) != 0x7f800000u;
+}
 
 #endif /* IT2_MATH_H */

@@ -365,7 +365,7 @@ KM_HOT int km_side(const struct km_view *v, enum km_algo algo, float a0,
     struct km_state s = { 0, a0, sl0, sl0 };
     int err = IT2_OK;
 
-    if (algo == KM_ALGO_EIASC) {
+    if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
         km_eiasc(v, &s, y);
     } else if (v->n == 2 && km_two(v, algo, a0, sl0, y0, y)) {
         s.k = 1;
@@ -540,6 +540,10 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
     return IT2_OK;
 }
 
+/* The algorithms built run from this one to EIASC: all three, or EIASC
+ * alone (KM_WITH_ITERATIVE 0). */
+#define KM_FIRST_ALGO ((unsigned)(KM_WITH_ITERATIVE ? KM_ALGO_KM : KM_ALGO_EIASC))
+
 /* One branch for every argument check: | rather than ||. */
 KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
                        const float *hi, const km_idx_t *order, size_t n,
@@ -547,7 +551,7 @@ KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
 {
     return (c == NULL) | (lo == NULL) | (hi == NULL) | (order == NULL) |
            (out == NULL) | (n - 1u >= KM_MAX_RULES) |
-           ((unsigned)algo > (unsigned)KM_ALGO_EIASC);
+           ((unsigned)algo - KM_FIRST_ALGO > (unsigned)KM_ALGO_EIASC - KM_FIRST_ALGO);
 }
 
 int km_interval(enum km_algo algo, const float *c, const float *lo,
@@ -559,7 +563,7 @@ int km_interval(enum km_algo algo, const float *c, const float *lo,
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    if (algo == KM_ALGO_EIASC) {
+    if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
         km_sum_lo(c, lo, hi, n, &t);
     } else {
         km_sum_all(c, lo, hi, n, &t);
@@ -586,6 +590,80 @@ void km_firing_sums(const float *lo, const float *hi, size_t n,
     }
     f->sl = sl0 + sl1;
     f->sh = sh0 + sh1;
+
+}
+
+/* Rows at once in km_firing_dots: each lo is loaded once for all of them,
+ * and their 2 KM_DOT_ROWS partial sums stay in registers (the M4F has 32). */
+#define KM_DOT_ROWS 5u
+
+/* sum lo c of KM_DOT_ROWS rows, row j at c + j * stride, into slc[j]: for
+ * every row km_sum_lo's order and association (even and odd rules apart,
+ * the last of an odd n with the even ones, the two added last). */
+KM_HOT void km_dots_rows(const float *c, size_t stride, const float *lo, size_t n,
+                         float *slc)
+{
+    const float *c0 = c, *c1 = c + stride, *c2 = c + 2 * stride, *c3 = c + 3 * stride,
+                *c4 = c + 4 * stride;
+    float e0 = 0.0f, e1 = 0.0f, e2 = 0.0f, e3 = 0.0f, e4 = 0.0f;
+    float o0 = 0.0f, o1 = 0.0f, o2 = 0.0f, o3 = 0.0f, o4 = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        float a = lo[i], b = lo[i + 1];
+        e0 += a * c0[i];
+        o0 += b * c0[i + 1];
+        e1 += a * c1[i];
+        o1 += b * c1[i + 1];
+        e2 += a * c2[i];
+        o2 += b * c2[i + 1];
+        e3 += a * c3[i];
+        o3 += b * c3[i + 1];
+        e4 += a * c4[i];
+        o4 += b * c4[i + 1];
+    }
+    if (i < n) {
+        float a = lo[i];
+        e0 += a * c0[i];
+        e1 += a * c1[i];
+        e2 += a * c2[i];
+        e3 += a * c3[i];
+        e4 += a * c4[i];
+    }
+    slc[0] = e0 + o0;
+    slc[1] = e1 + o1;
+    slc[2] = e2 + o2;
+    slc[3] = e3 + o3;
+    slc[4] = e4 + o4;
+}
+
+/* The same for one row. */
+KM_HOT void km_dots_row(const float *c, const float *lo, size_t n, float *slc)
+{
+    float even = 0.0f, odd = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        even += lo[i] * c[i];
+        odd += lo[i + 1] * c[i + 1];
+    }
+    if (i < n) {
+        even += lo[i] * c[i];
+    }
+    *slc = even + odd;
+}
+
+void km_firing_dots(const float *c, size_t stride, size_t m, const float *lo, size_t n,
+                    float *slc)
+{
+    size_t j = 0;
+
+    for (; j + KM_DOT_ROWS <= m; j += KM_DOT_ROWS) {
+        km_dots_rows(c + j * stride, stride, lo, n, slc + j);
+    }
+    for (; j < m; j++) {
+        km_dots_row(c + j * stride, lo, n, slc + j);
+    }
 }
 
 /* EIASC's one pass over every rule with its output-independent sums taken
@@ -595,9 +673,19 @@ int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
                       const float *hi, const km_idx_t *order, size_t n,
                       const struct km_firing *f, struct km_result *out)
 {
+    float slc = 0.0f;
+
+    if (algo == KM_ALGO_EIASC && f != NULL && !km_args_bad(algo, c, lo, hi, order, n, out)) {
+        km_dots_row(c, lo, n, &slc);
+    }
+    return km_interval_dotted(algo, c, lo, hi, order, n, f, slc, out);
+}
+
+int km_interval_dotted(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_firing *f, float slc, struct km_result *out)
+{
     struct km_sums t;
-    float slc0 = 0.0f, slc1 = 0.0f;
-    size_t i = 0;
 
     if (algo != KM_ALGO_EIASC || f == NULL) {
         return f == NULL ? IT2_E_INVAL : km_interval(algo, c, lo, hi, order, n, out);
@@ -605,14 +693,7 @@ int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    for (; i + 1 < n; i += 2) {
-        slc0 += lo[i] * c[i];
-        slc1 += lo[i + 1] * c[i + 1];
-    }
-    if (i < n) {
-        slc0 += lo[i] * c[i];
-    }
-    t.slc = slc0 + slc1;
+    t.slc = slc;
     t.sl = f->sl;
     t.sh = f->sh;
     t.shc = 0.0f;

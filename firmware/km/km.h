@@ -53,7 +53,8 @@ void km_order_init(km_idx_t *order, size_t n);
  * c: consequents; lo, hi: firing bounds with 0 <= lo_i <= hi_i, all finite;
  * order: c sorted ascending through it (km_sort).
  * Returns IT2_OK; IT2_E_NOFIRE when every hi_i is zero; IT2_E_INVAL for
- * n out of range, a NULL pointer or an unknown algo; IT2_E_RANGE when an
+ * n out of range, a NULL pointer or an unknown algo (KM and EKM too when
+ * built with KM_WITH_ITERATIVE 0, it2_config.h); IT2_E_RANGE when an
  * input is NaN or infinite or the sums overflow float (firings outside
  * 0 <= lo <= hi give some finite interval or RANGE, never an infinite
  * end); IT2_E_NOCONV only
@@ -84,5 +85,18 @@ void km_firing_sums(const float *lo, const float *hi, size_t n,
 int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
                       const float *hi, const km_idx_t *order, size_t n,
                       const struct km_firing *f, struct km_result *out);
+
+/* sum lo c of m rows of consequents of one firing, row j at c + j * stride
+ * (n rules each), into slc[j], each as km_interval_fired's pass forms it:
+ * a network reducing m outputs reads each lo once. */
+void km_firing_dots(const float *c, size_t stride, size_t m, const float *lo,
+                    size_t n, float *slc);
+
+/* km_interval_fired, bit for bit, with its pass over the rules done:
+ * slc = km_firing_dots' sum for c. Other algorithms ignore f and slc. */
+int km_interval_dotted(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_firing *f, float slc,
+                       struct km_result *out);
 
 #endif /* KM_H */

@@ -184,17 +184,22 @@ int it2fnn_forward(struct it2fnn *net, const float x[IT2_N_IN],
                    float q[IT2_N_OUT])
 {
     struct km_firing fired;
+    float slc[IT2_N_OUT];
     int err = it2fnn_fire(net, x);
 
-    /* The outputs share the firing, so its sums are formed once. */
-    if (err == IT2_OK)
+    /* The outputs share the firing, so its sums are formed once, and each
+     * output's sum lo w in one pass over the firing. */
+    if (err == IT2_OK) {
         km_firing_sums(net->fire_lo, net->fire_hi, IT2_RULES, &fired);
+        km_firing_dots(net->p.w[0], IT2_RULES, IT2_N_OUT, net->fire_lo,
+                       IT2_RULES, slc);
+    }
     for (size_t k = 0; err == IT2_OK && k < IT2_N_OUT; k++) {
         struct km_result res;
         sort_output(net, k);
-        err = km_interval_fired(net->km_algo, net->p.w[k], net->fire_lo,
-                                net->fire_hi, net->order[k], IT2_RULES,
-                                &fired, &res);
+        err = km_interval_dotted(net->km_algo, net->p.w[k], net->fire_lo,
+                                 net->fire_hi, net->order[k], IT2_RULES,
+                                 &fired, slc[k], &res);
         /* Halves first: the mean of two finite floats stays finite (the
          * sum of two ends near FLT_MAX would not); the same bits else. */
         if (err == IT2_OK)

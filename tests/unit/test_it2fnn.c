@@ -19,6 +19,16 @@
 #define N_PARAMS (N_SET_PARAMS + IT2_RULES)
 #define DIAGONAL (IT2_RULE_BASE == IT2_RULES_DIAGONAL)
 
+/* The type reducers this build has: EIASC, and KM and EKM unless built
+ * with KM_WITH_ITERATIVE 0, as the MCU's images are. */
+static const enum km_algo built_algos[] = {
+    KM_ALGO_EIASC,
+#if KM_WITH_ITERATIVE
+    KM_ALGO_EKM, KM_ALGO_KM,
+#endif
+};
+#define N_BUILT_ALGOS (sizeof built_algos / sizeof built_algos[0])
+
 /* The networks are large for a test's stack; one per test, reinitialised. */
 static struct it2fnn net;
 
@@ -201,7 +211,8 @@ static void test_q_is_the_midpoint_of_the_km_interval(void **state)
         struct km_result res;
         km_order_init(order, IT2_RULES);
         km_sort(net.p.w[k], order, IT2_RULES);
-        assert_int_equal(km_interval(KM_ALGO_KM, net.p.w[k], net.fire_lo,
+        /* KM where the build has it: another algorithm than the network's. */
+        assert_int_equal(km_interval(built_algos[N_BUILT_ALGOS - 1], net.p.w[k], net.fire_lo,
                                      net.fire_hi, order, IT2_RULES, &res), 0);
         assert_true(res.y_l < res.y_r);
         assert_true(fabsf(q[k] - 0.5f * (res.y_l + res.y_r)) <= 1e-6f);
@@ -335,19 +346,18 @@ static void test_gradient_matches_at_the_initial_parameters(void **state)
 
 static void test_gradient_is_the_same_with_every_km_algorithm(void **state)
 {
-    static struct it2fnn_grad g[3];
-    const enum km_algo algos[3] = {KM_ALGO_KM, KM_ALGO_EKM, KM_ALGO_EIASC};
+    static struct it2fnn_grad g[N_BUILT_ALGOS];
     struct it2_rng rng;
-    float x[IT2_N_IN], q[3];
+    float x[IT2_N_IN], q[N_BUILT_ALGOS];
     it2_rng_seed(&rng, 10u);
     init(10u);
     randomise(&rng);
     random_x(&rng, x);
-    for (int a = 0; a < 3; a++) {
-        net.km_algo = algos[a];
+    for (size_t a = 0; a < N_BUILT_ALGOS; a++) {
+        net.km_algo = built_algos[a];
         assert_int_equal(it2fnn_gradient(&net, x, 2, &q[a], &g[a]), IT2_OK);
     }
-    for (int a = 1; a < 3; a++) {
+    for (size_t a = 1; a < N_BUILT_ALGOS; a++) {
         double ga[N_PARAMS], g0[N_PARAMS];
         pack_grad(&g[0], g0);
         pack_grad(&g[a], ga);
@@ -357,6 +367,24 @@ static void test_gradient_is_the_same_with_every_km_algorithm(void **state)
     }
 }
 
+static void test_km_and_ekm_are_refused_in_a_build_without_them(void **state)
+{
+    struct it2_rng rng;
+    float x[IT2_N_IN], q[IT2_N_OUT];
+    struct km_result r;
+    int want = KM_WITH_ITERATIVE ? IT2_OK : IT2_E_INVAL;
+    it2_rng_seed(&rng, 12u);
+    init(12u);
+    randomise(&rng);
+    random_x(&rng, x);
+    assert_int_equal(it2fnn_forward(&net, x, q), IT2_OK);
+    assert_int_equal(km_interval(KM_ALGO_KM, net.p.w[0], net.fire_lo, net.fire_hi,
+                                 net.order[0], IT2_RULES, &r), want);
+    assert_int_equal(km_interval(KM_ALGO_EKM, net.p.w[0], net.fire_lo, net.fire_hi,
+                                 net.order[0], IT2_RULES, &r), want);
+    assert_int_equal(km_interval(KM_ALGO_EIASC, net.p.w[0], net.fire_lo, net.fire_hi,
+                                 net.order[0], IT2_RULES, &r), IT2_OK);
+}
 
 static void test_update_reduces_the_squared_error_at_that_input(void **state)
 {
@@ -663,6 +691,7 @@ int main(void)
         cmocka_unit_test(test_gradient_matches_central_differences_in_double),
         cmocka_unit_test(test_gradient_matches_at_the_initial_parameters),
         cmocka_unit_test(test_gradient_is_the_same_with_every_km_algorithm),
+        cmocka_unit_test(test_km_and_ekm_are_refused_in_a_build_without_them),
         cmocka_unit_test(test_update_reduces_the_squared_error_at_that_input),
         cmocka_unit_test(test_update_in_the_linear_regime_reduces_the_error_anywhere),
         cmocka_unit_test(test_update_moves_only_the_weights_of_the_taken_output),

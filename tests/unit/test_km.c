@@ -505,6 +505,48 @@ static void fired_is_km_interval_bit_for_bit(void **state)
     }
 }
 
+/* Rows of consequents that km_firing_dots sums at once: more than one
+ * block of five and a remainder, each row a positive multiple of the
+ * case's c, so the case's order sorts every row. */
+#define KM_DOT_TEST_ROWS 7
+static const float km_dot_scale[KM_DOT_TEST_ROWS] = { 1.0f, 0.5f, 2.0f, 3.25f, 1e-3f, 7.0f, 0.9f };
+static float km_dot_rows[KM_DOT_TEST_ROWS][KM_MAX_RULES];
+
+/* km_interval_dotted with each row's sum from km_firing_dots is
+ * km_interval bit for bit, row by row, on every kind of random case. */
+static void dotted_rows_are_km_interval_bit_for_bit(void **state)
+{
+    struct km_brute_rng g;
+    enum km_algo algo = km_algo_of(state);
+
+    km_brute_seed(&g, 29);
+    for (int t = 0; t < KM_RANDOM_CASES; t++) {
+        struct km_firing f;
+        float slc[KM_DOT_TEST_ROWS];
+
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        for (size_t j = 0; j < KM_DOT_TEST_ROWS; j++) {
+            for (size_t i = 0; i < km_case.n; i++) {
+                km_dot_rows[j][i] = km_dot_scale[j] * km_case.c[i];
+            }
+        }
+        km_firing_sums(km_case.lo, km_case.hi, km_case.n, &f);
+        km_firing_dots(km_dot_rows[0], KM_MAX_RULES, KM_DOT_TEST_ROWS, km_case.lo, km_case.n,
+                       slc);
+        for (size_t j = 0; j < KM_DOT_TEST_ROWS; j++) {
+            struct km_result a, b;
+            memset(&a, 0, sizeof a);
+            memset(&b, 0, sizeof b);
+            int ea = km_interval(algo, km_dot_rows[j], km_case.lo, km_case.hi, km_case.order,
+                                 km_case.n, &a);
+            int eb = km_interval_dotted(algo, km_dot_rows[j], km_case.lo, km_case.hi,
+                                        km_case.order, km_case.n, &f, slc[j], &b);
+            assert_int_equal(ea, eb);
+            assert_memory_equal(&a, &b, sizeof a);
+        }
+    }
+}
+
 static void fired_rejects_missing_sums(void **state)
 {
     struct km_result r;
@@ -548,6 +590,7 @@ int main(void)
         KM_TEST(reports_range_for_a_nan_input),
         KM_TEST(refuses_an_overflowing_end_from_firings_lo_above_hi),
         KM_TEST(fired_is_km_interval_bit_for_bit),
+        KM_TEST(dotted_rows_are_km_interval_bit_for_bit),
         KM_TEST(fired_rejects_missing_sums),
         cmocka_unit_test(rejects_an_unknown_algorithm),
     };
