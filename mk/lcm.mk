@@ -19,8 +19,10 @@ LCM_VERSION := 1.5.3
 LCM_PACKAGE := it2nav
 
 # The venv is made from $(PYTHON), so its site-packages path follows that
-# interpreter's version; asked once per make run.
-LCM_PYVER   := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)
+# interpreter's version: the venv's own once it exists (a file lookup; a
+# Python started at every make run cost 0.1 s of `make run`), else asked.
+LCM_VENV_SITE := $(firstword $(wildcard $(VENV)/lib/python3*/site-packages))
+LCM_PYVER   := $(if $(LCM_VENV_SITE),$(patsubst $(VENV)/lib/python%/site-packages,%,$(LCM_VENV_SITE)),$(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null))
 VENV_PY     := $(VENV)/bin/python
 LCM_PREFIX  := $(VENV)/lib/python$(LCM_PYVER)/site-packages
 LCM_GEN     := $(LCM_PREFIX)/bin/lcm-gen
