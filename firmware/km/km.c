@@ -590,11 +590,12 @@ void km_firing_sums(const float *lo, const float *hi, size_t n,
     }
     f->sl = sl0 + sl1;
     f->sh = sh0 + sh1;
-
 }
 
-/* Rows at once in km_firing_dots: each lo is loaded once for all of them,
- * and their 2 KM_DOT_ROWS partial sums stay in registers (the M4F has 32). */
+/* Rows at once in km_firing_dots (km_dots_rows is written out for five):
+ * each lo is loaded once for all of them, and their ten partial sums stay
+ * in registers (the M4F has 32). Written as arrays, they were kept in
+ * memory. */
 #define KM_DOT_ROWS 5u
 
 /* sum lo c of KM_DOT_ROWS rows, row j at c + j * stride, into slc[j]: for
