@@ -154,9 +154,8 @@ def test_replay_republishes_every_logged_message():
     url = private_url()
     lis = Listener(url)
     try:
-        time.sleep(0.3)
         p = tool("replay", rec.log, "--lcm", url)
-        time.sleep(0.5)
+        lis.wait_for(want)
     finally:
         lis.close()
     assert p.returncode == 0, p.stderr

@@ -195,6 +195,13 @@ class Listener:
     def _on(self, channel, data):
         self.counts[channel] += 1
 
+    def wait_for(self, want, timeout=10.0):
+        """Until the counts are want (a dict), or timeout seconds: a loaded
+        machine may take longer than any fixed pause to deliver them."""
+        t0 = time.monotonic()
+        while dict(self.counts) != want and time.monotonic() - t0 < timeout:
+            time.sleep(0.02)
+
     def _loop(self):
         while not self._stop:
             self.lc.handle_timeout(50)
