@@ -178,4 +178,4 @@ test-build-mcu: $(TESTS_MCU)
 # $(BUILD) also read those of builds nested in it (build/asan, ...) and went
 # through the venv and every sweep's results, which took most of the
 # Makefile's parse (0.27 of 0.40 s, read twice per `make run`).
--include $(shell find $(wildcard $(addprefix $(BUILD)/,host mcu bench fuzz)) -name '*.d' 2>/dev/null)
+-include $(shell find $(wildcard $(HOST) $(MCU) $(BENCH_DIR) $(FUZZ_DIR)) -name '*.d' 2>/dev/null)

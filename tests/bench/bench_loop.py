@@ -31,12 +31,8 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
+from common.lcm_url import private_url  # noqa: E402
 from paper.stats import quantiles  # noqa: E402
-
-
-def url():
-    r = os.urandom(3)
-    return "udpm://239.255.%d.%d:%d?ttl=0" % (r[0] % 250 + 1, r[1] % 250 + 1, 20000 + r[2] * 100)
 
 
 def sizes():
@@ -76,7 +72,7 @@ def main():
     rows = []
     fsize, csize = sizes()
 
-    out = subprocess.run([a.pingpong, "--url", url(), "--trips", "500", "--reps", str(a.reps),
+    out = subprocess.run([a.pingpong, "--url", private_url(), "--trips", "500", "--reps", str(a.reps),
                           "--size", str(fsize), "--reply-size", str(csize)],
                          capture_output=True, text=True, timeout=600, check=True).stdout
     pp = json.loads(out)

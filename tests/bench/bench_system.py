@@ -25,6 +25,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_loop import experiment  # noqa: E402  (a timed tools/experiment run)
 
 
 def timed(cmd, **kw):
@@ -41,12 +43,6 @@ def timed(cmd, **kw):
 def spread(values):
     return {"median": statistics.median(values), "min": min(values), "max": max(values),
             "reps": len(values)}
-
-
-def frames_of(result_path):
-    with open(result_path) as f:
-        r = json.load(f)
-    return sum(e["steps"] for e in r["episodes"]) + r["eval"]["steps"]
 
 
 def mcu_rows(path):
@@ -69,11 +65,10 @@ def pil_row():
         m = re.search(r"(\d+) steps in ([0-9.]+) s \(([0-9.]+) ms per step\)", out)
         if not m:
             sys.exit("error: bench_system: no 'ms per step' in make pil's output:\n" + out)
-        sil = os.path.join(d, "sil")
-        host_dt, _ = timed([os.path.join(ROOT, "tools/experiment"), "--map", "maps/default.json",
-                            "--algo", "it2fnn-q", "--episodes", "3", "--seed", "1", "--noise", "0",
-                            "--out", sil, "--quiet"])
-        host_ms = 1000.0 * host_dt / frames_of(os.path.join(sil, "result.json"))
+    # make pil's host run again (default map, seed 1, 3 episodes, no
+    # noise), timed: make pil itself times only the MCU's.
+    host_frames, host_dt = experiment(3)
+    host_ms = 1000.0 * host_dt / host_frames
     return {"section": "wall", "name": "pil", "unit": "ms_per_step", "median": float(m.group(3)),
             "steps": int(m.group(1)), "host_ms_per_step": host_ms, "make_pil_s": dt}
 
