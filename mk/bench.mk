@@ -87,9 +87,7 @@ bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's
 	$(if $(BENCH_LOOP_JSON),PYTHONPATH=$(LCM_PY_DIR) $(VENV_PY) tests/bench/bench_loop.py \
 	  --pingpong $(BENCH_PINGPONG) --sim $(SIM) --json $(BENCH_LOOP_JSON) --reps 5 --episodes 50 &&) \
 	$(if $(BENCH_SYSTEM_JSON),$(MAKE) --no-print-directory size > $(BENCH_DIR)/size.txt && \
-	  tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(BENCH_DIR)/mcu.json \
-	    > /dev/null && \
-	  $(VENV_PY) tests/bench/bench_system.py --mcu $(BENCH_DIR)/mcu.json --json $(BENCH_SYSTEM_JSON) \
+	  $(VENV_PY) tests/bench/bench_system.py --mcu $(MCU)/bench.json --json $(BENCH_SYSTEM_JSON) \
 	    $(if $(filter 1,$(BENCH_SWEEP)),,--no-sweep) &&) \
 	$(VENV_PY) tests/bench/bench_report.py --out $(BENCH_DIR)/bench.json --bench-bin $(BENCH_HOST) \
 	  --load-before "$$load" $(BENCH_DIR)/host.json $(BENCH_SETS:%=$(BENCH_DIR)/sets%/rules.json) \

@@ -52,6 +52,8 @@ MCU_ELF       := $(MCU)/it2nav.elf
 # golden, board and reset tests) never comes in. Outside $(MCU)/obj: the
 # stack analysis takes km.c's frames from the library's build, a bound.
 MCU_KM_IMAGE := $(MCU)/image-obj/firmware/km/km.o
+# What an image links of the firmware, in this order.
+MCU_IMAGE_FW := $(MCU_KM_IMAGE) $(MCU_FW_LIB)
 
 # Every .ci (call graph with frame sizes) of the firmware image.
 MCU_IMAGE_OBJS := $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_FW_OBJS)
@@ -84,9 +86,9 @@ $(MCU_KM_IMAGE): firmware/km/km.c | mcu-deps
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_CFLAGS) -DKM_WITH_ITERATIVE=0 $(FW_WARN) -MMD -MP -c $< -o $@
 
-$(MCU_ELF): $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_ELF): $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 	$(MCU_CC) $(MCU_LDFLAGS) -Wl,-Map=$(MCU)/it2nav.map $(MCU_MAIN_OBJ) \
-	  $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
 
 $(MCU)/%.bin: $(MCU)/%.elf
 	$(MCU_OBJCOPY) -O binary $< $@
@@ -219,17 +221,17 @@ TESTS_MCU += $(MCU_TESTS)/check_mcu_link $(MCU_TESTS)/check_mcu_size \
 # shift=0 makes the board clock count instructions (1 per ns).
 BENCH_OBJS := $(MCU)/obj/tests/mcu/bench.o $(MCU)/obj/tests/mcu/mcu_harness.o \
 	$(MCU_BOARD_OBJS) $(MCU)/obj/hal/mcu/mcu_stack.o $(MCU)/obj/hal/mcu/semihost.o
-$(MCU_TESTS)/bench.elf: $(BENCH_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_TESTS)/bench.elf: $(BENCH_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_LDFLAGS) -Wl,-Map=$(MCU_TESTS)/bench.map $(BENCH_OBJS) \
-	  $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
 
 size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructions per control step (QEMU)
 	@$(MAKE) --no-print-directory $(MCU_ELF) $(MCU_TESTS)/bench.elf >/dev/null
 	@$(MCU_SIZE)
 	@timeout $(MCU_QEMU_TIMEOUT) $(MCU_QEMU_TEST) -icount shift=0 \
 	  -kernel $(MCU_TESTS)/bench.elf > $(MCU)/bench.txt
-	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt
+	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(MCU)/bench.json
 
 # The same bench once more with QEMU's execution log: instructions per
 # step by function, training and greedy (docs/performance.md).
@@ -266,19 +268,19 @@ pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 PARAMS
 # The firmware image with one control step that hangs (tests/mcu/hang_hook.c
 # wraps it2_app_step), for test_pil.sh's watchdog run.
 MCU_HANG_ELF := $(MCU_TESTS)/it2nav_hang.elf
-$(MCU_HANG_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_HANG_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_LDFLAGS) -Xlinker --wrap=it2_app_step -Wl,-Map=$(MCU_TESTS)/it2nav_hang.map \
-	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/hang_hook.o $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
 
 # The firmware image whose 40th control step loses the power: .noinit
 # cleared, the core reset (tests/mcu/power_hook.c), for test_pil.sh's
 # power-loss run.
 MCU_POWER_ELF := $(MCU_TESTS)/it2nav_power.elf
-$(MCU_POWER_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(BOARD_LD)
+$(MCU_POWER_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_LDFLAGS) -Xlinker --wrap=it2_app_step -Wl,-Map=$(MCU_TESTS)/it2nav_power.map \
-	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_KM_IMAGE) $(MCU_FW_LIB) $(MCU_LDLIBS) -o $@
+	  $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
 
 # In `make test-mcu`: short runs on a small room, MCU against host, with
 # line faults, the image that hangs once (no comparison), a host-trained

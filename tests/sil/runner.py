@@ -8,6 +8,8 @@ import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from common import lcm_url  # noqa: E402
 from cmocka_runner import near  # noqa: E402,F401  (run_sil takes it from here)
 
 CASES = []
@@ -17,8 +19,9 @@ case = cmocka_runner.collector(CASES)
 # sockets are told apart by port alone. IT2_SIL_PORT fixes the base. The
 # blocks stay below Linux's ephemeral ports (32768 up), which any process's
 # socket may hold and so fail LCM's bind ("Address already in use").
+_BLOCKS = (lcm_url.PORT_HIGH + 1 - lcm_url.PORT_LOW) // 100
 PORT_BASE = int(os.environ.get("IT2_SIL_PORT") or
-                20000 + int.from_bytes(os.urandom(2), "little") % 127 * 100)
+                lcm_url.PORT_LOW + int.from_bytes(os.urandom(2), "little") % _BLOCKS * 100)
 _ports = iter(range(PORT_BASE, PORT_BASE + 100))
 _port_lock = threading.Lock()
 
