@@ -12,6 +12,13 @@ Actuators::Actuators(double noise, uint64_t seed)
 {
 }
 
+void Actuators::reseed(uint64_t seed)
+{
+    seed_ = seed;
+    rng_ = Rng(seed, kActuatorStream);
+    probing_ = false;
+}
+
 void Actuators::begin_probe(int after_episode)
 {
     probe_rng_ = Rng(seed_, probe_stream(kActuatorStream, after_episode));

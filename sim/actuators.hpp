@@ -23,6 +23,9 @@ public:
     // right; with F = 0 none, and the commanded speeds unchanged.
     Wheels drive(double left_mps, double right_mps);
 
+    // Start the stream afresh, as constructed with seed.
+    void reseed(uint64_t seed);
+
     // As RangeSensor's: periodic evaluations draw from a stream of their
     // own, started afresh for each.
     void begin_probe(int after_episode);

@@ -1,6 +1,8 @@
 #include "link.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -17,11 +19,6 @@ const char* const kEpisodeChannel = "IT2_EPISODE";
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-bool speed_ok(double s)
-{
-    return std::isfinite(s) && std::fabs(s) <= Link::kMaxWheelSpeed;
-}
 
 // From the OS (std::random_device reads getrandom/urandom), never from
 // --seed: two runs on one bus must not share an id, and no result may
@@ -72,17 +69,50 @@ void Link::publish_sealed(const char* channel, Msg msg)
     }
 }
 
-void Link::publish(const it2nav::sensor_frame_t& frame, const it2nav::robot_pose_t& pose)
+void Link::publish(const hal_frame& frame, const it2sim_pose& pose)
 {
-    it2nav::sensor_frame_t f = frame;
+    it2nav::sensor_frame_t f{};
+    f.utime = frame.utime;
+    f.seq = frame.seq;
+    f.episode = frame.episode;
+    f.step = frame.step;
+    f.eval = static_cast<int8_t>(frame.eval);
+    std::copy(std::begin(frame.ranges_m), std::end(frame.ranges_m), f.ranges_m);
+    f.range_max_m = frame.range_max_m;
+    f.goal_dist_m = frame.goal_dist_m;
+    f.goal_angle_rad = frame.goal_angle_rad;
+    f.collision = static_cast<int8_t>(frame.collision);
+    f.goal_reached = static_cast<int8_t>(frame.goal_reached);
+    f.timeout = static_cast<int8_t>(frame.timeout);
+    f.done = static_cast<int8_t>(frame.done);
     f.ctl_id = ctl_id_;
     publish_sealed(kSensorsChannel, f);
-    publish_sealed(kPoseChannel, pose);
+
+    it2nav::robot_pose_t p{};
+    p.utime = pose.utime;
+    p.seq = pose.seq;
+    p.episode = pose.episode;
+    p.step = pose.step;
+    p.x_m = pose.x_m;
+    p.y_m = pose.y_m;
+    p.theta_rad = pose.theta_rad;
+    p.v_mps = pose.v_mps;
+    p.omega_radps = pose.omega_radps;
+    publish_sealed(kPoseChannel, p);
 }
 
-void Link::publish(const it2nav::episode_event_t& event)
+void Link::publish(const it2sim_event& event)
 {
-    publish_sealed(kEpisodeChannel, event);
+    it2nav::episode_event_t m{};
+    m.utime = event.utime;
+    m.seq = event.seq;
+    m.kind = event.kind;
+    m.episode = event.episode;
+    m.eval = event.eval;
+    m.steps = event.steps;
+    m.reward = event.reward;
+    m.sim_time_s = event.sim_time_s;
+    publish_sealed(kEpisodeChannel, m);
 }
 
 bool Link::from_our_controller(const it2nav::motor_command_t& msg)
@@ -139,34 +169,11 @@ void Link::on_motors(const lcm::ReceiveBuffer* rbuf, const std::string&)
         return;  // a stop (seq -1), an answer to an earlier frame, or a repeat
     }
     answered_ = true;
-    answer_ = Command{};
-    if (!speed_ok(msg.left_mps) || !speed_ok(msg.right_mps)) {
-        if (refusals_.bad_speed++ == 0) {
-            std::fprintf(stderr,
-                         "warning: it2sim: motor command for frame %d has wheel speeds %g, %g "
-                         "m/s (finite, at most %g allowed): taken as a stop (reported once, "
-                         "counted)\n",
-                         msg.seq, static_cast<double>(msg.left_mps),
-                         static_cast<double>(msg.right_mps), kMaxWheelSpeed);
-        }
-        return;
-    }
-    answer_.left_mps = msg.left_mps;
-    answer_.right_mps = msg.right_mps;
-    if (!std::isfinite(msg.reward)) {
-        if (refusals_.bad_reward++ == 0) {
-            std::fprintf(stderr,
-                         "warning: it2sim: motor command for frame %d has a non-finite reward: "
-                         "counted as 0 (reported once, counted)\n",
-                         msg.seq);
-        }
-        return;
-    }
-    answer_.reward = msg.reward;
+    answer_ = check_command(msg.left_mps, msg.right_mps, msg.reward, msg.seq, &refusals_);
 }
 
-bool Link::exchange(const it2nav::sensor_frame_t& frame, const it2nav::robot_pose_t& pose,
-                    double resend_s, double timeout_s, Command* out)
+bool Link::exchange(const hal_frame& frame, const it2sim_pose& pose, double resend_s,
+                    double timeout_s, Command* out)
 {
     awaited_seq_ = frame.seq;
     answered_ = false;

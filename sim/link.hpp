@@ -19,6 +19,8 @@
 #include <it2nav/robot_pose_t.hpp>
 #include <it2nav/sensor_frame_t.hpp>
 
+#include "command.hpp"
+#include "include/it2sim.h"
 #include "record.hpp"
 
 namespace it2sim {
@@ -28,29 +30,12 @@ extern const char* const kMotorsChannel;   // IT2_MOTORS
 extern const char* const kPoseChannel;     // IT2_POSE
 extern const char* const kEpisodeChannel;  // IT2_EPISODE
 
-// A controller's answer, checked.
-struct Command {
-    double left_mps = 0.0;
-    double right_mps = 0.0;
-    double reward = 0.0;  // reward of the transition into the answered frame
-};
-
-// Commands refused since the start, by kind. A refused command that
-// answers the awaited frame counts as a stop (zero speeds, zero reward).
-struct Refusals {
-    long undecodable = 0;   // bytes that are no motor_command_t (ignored: no seq to trust)
-    long bad_speed = 0;     // non-finite or |speed| > kMaxWheelSpeed: stop
-    long bad_reward = 0;    // non-finite reward: counted as 0
-};
-
 // CRC-32 of the n - 4 bytes before a message's last field, its crc
 // (zlib's crc32, the firmware's it2_crc32).
 uint32_t message_crc(const uint8_t* data, size_t n);
 
 class Link {
 public:
-    static constexpr double kMaxWheelSpeed = 10.0;  // m/s
-
     // url: an LCM provider URL, "" for LCM's default. Draws the run id.
     explicit Link(const std::string& url);
     Link(const Link&) = delete;
@@ -58,17 +43,17 @@ public:
 
     bool good() { return lcm_.good(); }
 
-    // Stamp the run id (and the frame the paired controller's id) and the
-    // crc into a copy of each message, then publish it.
-    void publish(const it2nav::sensor_frame_t& frame, const it2nav::robot_pose_t& pose);
-    void publish(const it2nav::episode_event_t& event);
+    // Each as its LCM message, stamped with the run id (the frame also
+    // with the paired controller's id) and the crc, then published.
+    void publish(const hal_frame& frame, const it2sim_pose& pose);
+    void publish(const it2sim_event& event);
 
     // Publishes frame and pose, then waits for the command with frame.seq,
     // republishing both unchanged every resend_s of wall time (at once when
     // a controller's claim pairs the run). Returns false when none came
     // within timeout_s.
-    bool exchange(const it2nav::sensor_frame_t& frame, const it2nav::robot_pose_t& pose,
-                  double resend_s, double timeout_s, Command* out);
+    bool exchange(const hal_frame& frame, const it2sim_pose& pose, double resend_s,
+                  double timeout_s, Command* out);
 
     const Refusals& refusals() const { return refusals_; }
     const Drops& drops() const { return drops_; }

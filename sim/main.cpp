@@ -1,26 +1,31 @@
-// it2sim: the Box2D simulator of it2nav. See docs/simulator.md.
+// it2sim: the Box2D simulator of it2nav, over LCM. See docs/simulator.md.
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <thread>
 
-#include "actuators.hpp"
 #include "config.hpp"
+#include "instance.hpp"
 #include "link.hpp"
-#include "map.hpp"
 #include "options.hpp"
 #include "record.hpp"
-#include "robot.hpp"
-#include "sensors.hpp"
-#include "simulation.hpp"
-#include "world.hpp"
 
 using namespace it2sim;
 
 namespace {
 
-void report_refusals(const Link& link)
+void report_link(const Link& link)
 {
+    const Drops& d = link.drops();
+    if (d.bad_crc + d.wrong_run + d.other_controller + d.unexpected_seq > 0) {
+        // Undecodable ones are on the "refused motor commands" line.
+        std::fprintf(stderr,
+                     "warning: it2sim: dropped motor commands: %ld bad CRC, %ld wrong run id, "
+                     "%ld other controller, %ld unexpected seq\n",
+                     d.bad_crc, d.wrong_run, d.other_controller, d.unexpected_seq);
+    }
     const Refusals& r = link.refusals();
     if (r.undecodable + r.bad_speed + r.bad_reward > 0) {
         std::fprintf(stderr,
@@ -30,6 +35,36 @@ void report_refusals(const Link& link)
     }
 }
 
+// The run in lockstep over the link. Returns the exit status: 0 when every
+// episode ran, 3 when the controller fell silent (the error line printed).
+int run_over(Link& link, Simulation& sim, double peer_timeout_s)
+{
+    sim.on_event([&link](const it2sim_event& e) { link.publish(e); });
+    for (;;) {
+        const hal_frame& frame = sim.frame();
+        if (frame.done) {
+            break;
+        }
+        Command cmd;
+        if (!link.exchange(frame, sim.pose(), Simulation::kResendS, peer_timeout_s, &cmd)) {
+            std::fprintf(stderr,
+                         "error: it2sim: no motor command for frame %d within %g s (is the "
+                         "controller running?)\n",
+                         frame.seq, peer_timeout_s);
+            sim.abort();
+            continue;
+        }
+        sim.answer(cmd);
+    }
+    // The done frame gets no answer, so it goes out more than once.
+    for (int k = 0; k < Simulation::kDoneRepeats; ++k) {
+        link.publish(sim.frame(), sim.pose());
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    sim.record().dropped = link.drops();
+    return sim.record().complete ? 0 : 3;
+}
+
 int run_main(int argc, char** argv)
 {
     Options opt;
@@ -37,16 +72,10 @@ int run_main(int argc, char** argv)
     if (parsed >= 0) {
         return parsed;
     }
-
-    Map map;
-    std::unique_ptr<World> world;
-    try {
-        map = load_map(opt.map_path);
-        world = std::make_unique<World>(map);
-        check_placement(map, *world, Robot::kRadius, Simulation::kGoalRadius);
-    } catch (const MapError& e) {
-        std::fprintf(stderr, "error: %s: %s%s%s\n", opt.map_path.c_str(), e.where().c_str(),
-                     e.where().empty() ? "" : ": ", e.what());
+    std::string err;
+    std::unique_ptr<Instance> inst = Instance::create(opt, &err);
+    if (!inst) {
+        std::fprintf(stderr, "%s\n", err.c_str());
         return 2;
     }
     if (opt.print_config) {
@@ -54,33 +83,25 @@ int run_main(int argc, char** argv)
         return 0;
     }
     if (opt.check) {
+        const Map& map = inst->map();
         std::printf("%s: ok: \"%s\", %g x %g m, %zu obstacles\n", opt.map_path.c_str(),
                     map.name.c_str(), map.width, map.height, map.obstacles.size());
         return 0;
     }
 
-    Robot robot(*world, map.start);
-    RangeSensor sensor(*world, SensorErrors{opt.noise, opt.dropout}, opt.seed,
-                       opt.range_from_centre);
-    Actuators actuators(opt.actuator_noise, opt.seed);
     Link link(opt.lcm_url);
     if (!link.good()) {
         std::fprintf(stderr, "error: it2sim: cannot open LCM provider '%s' (try tools/lcm-net)\n",
                      opt.lcm_url.c_str());
         return 1;
     }
-    Simulation sim(opt, map, robot, sensor, actuators, link);
-    int status = sim.run();
-    report_refusals(link);
+    const int status = run_over(link, inst->sim(), opt.peer_timeout_s);
+    report_link(link);
 
-    if (!opt.out_path.empty()) {
-        const RunInfo info{opt.map_path, opt.seed, opt.noise, opt.actuator_noise, opt.dropout,
-                           opt.max_steps};
-        if (!write_report(opt.out_path, info, sim.record())) {
-            std::fprintf(stderr, "error: it2sim: cannot write %s: %s\n", opt.out_path.c_str(),
-                         std::strerror(errno));
-            return status != 0 ? status : 1;
-        }
+    if (!opt.out_path.empty() && !write_report(opt.out_path, inst->run_info(), inst->sim().record())) {
+        std::fprintf(stderr, "error: it2sim: cannot write %s: %s\n", opt.out_path.c_str(),
+                     std::strerror(errno));
+        return status != 0 ? status : 1;
     }
     return status;
 }

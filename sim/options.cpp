@@ -47,7 +47,11 @@ struct Target {
     constexpr Target(int Options::*m) : count(m) {}
     constexpr Target(uint64_t Options::*m) : wide(m) {}
     constexpr Target(double Options::*m) : real(m) {}
-    constexpr Target(void (*f)()) : action(f) {}
+    // By reference, so that no row can hold a null action, and `acts` says
+    // there is one: under -fsanitize=null (gcc keeps null-pointer checks)
+    // whether a function's address is null is not a constant expression,
+    // and table_is_whole could not be asserted in the sanitized build.
+    constexpr Target(void (&f)()) : action(&f), acts(true) {}
 
     bool Options::*flag = nullptr;
     const char* off = nullptr;  // choice: the two words
@@ -57,6 +61,7 @@ struct Target {
     uint64_t Options::*wide = nullptr;
     double Options::*real = nullptr;
     void (*action)() = nullptr;
+    bool acts = false;
 };
 
 struct OptionSpec {
@@ -140,7 +145,7 @@ constexpr bool row_is_whole(const OptionSpec& o)
     case Kind::real:
         return o.to.real && o.needs && o.lo <= o.hi;
     case Kind::action:
-        return o.to.action;
+        return o.to.acts;
     }
     return false;
 }
@@ -260,10 +265,10 @@ void list_options()
     std::printf("%s\n", list.dump().c_str());
 }
 
-int usage_error(const char* what, const char* arg)
+// The error line in *err; returns 2, the status of a usage error.
+int usage_error(std::string* err, const char* what, const char* arg)
 {
-    std::fprintf(stderr, "error: it2sim: %s%s%s\n%s", what, arg ? ": " : "", arg ? arg : "",
-                 "try 'it2sim --help'\n");
+    *err = std::string("error: it2sim: ") + what + (arg ? ": " : "") + (arg ? arg : "");
     return 2;
 }
 
@@ -343,11 +348,11 @@ bool set_value(const OptionSpec& o, const char* v, Options* opt)
     return false;
 }
 
-int value_error(const OptionSpec& o, const char* v)
+int value_error(const OptionSpec& o, const char* v, std::string* err)
 {
     const std::string name = std::string("--") + o.name;
     if (o.kind == Kind::text) {
-        return usage_error("missing value after", name.c_str());
+        return usage_error(err, "missing value after", name.c_str());
     }
     std::string what = name + " needs ";
     if (o.kind == Kind::choice) {
@@ -357,26 +362,28 @@ int value_error(const OptionSpec& o, const char* v)
     }
     // A choice reads an empty word as none given.
     const bool none = !v || (o.kind == Kind::choice && *v == '\0');
-    return usage_error((what + ", got").c_str(), none ? "nothing" : v);
+    return usage_error(err, (what + ", got").c_str(), none ? "nothing" : v);
 }
 
-}  // namespace
-
-int parse_options(int argc, char** argv, Options* opt)
+// argv[first..argc) into opt: 0 to go on, 1 after --help or an action
+// (done, exit 0), 2 with the error line in *err. Without `modes`, the
+// mode options (--help, --check, ...) are refused as unknown.
+int parse(int argc, const char* const* argv, int first, bool modes, Options* opt,
+          std::string* err)
 {
-    for (int i = 1; i < argc; ++i) {
+    for (int i = first; i < argc; ++i) {
         const char* a = argv[i];
-        if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
+        if (modes && (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0)) {
             print_usage();
-            return 0;
+            return 1;
         }
         const OptionSpec* o = find_option(a);
-        if (!o) {
-            return usage_error("unknown argument", a);
+        if (!o || (!modes && o->group == Group::mode)) {
+            return usage_error(err, "unknown argument", a);
         }
         if (o->kind == Kind::action) {
             o->to.action();
-            return 0;
+            return 1;
         }
         if (o->kind == Kind::flag) {
             opt->*o->to.flag = true;
@@ -384,15 +391,32 @@ int parse_options(int argc, char** argv, Options* opt)
         }
         const char* v = i + 1 < argc ? argv[++i] : nullptr;
         if (!set_value(*o, v, opt)) {
-            return value_error(*o, v);
+            return value_error(*o, v, err);
         }
     }
     for (const OptionSpec& o : kOptions) {
         if (o.group == Group::required && (opt->*o.to.text).empty()) {
-            return usage_error((spelled(o) + " is required").c_str(), nullptr);
+            return usage_error(err, (spelled(o) + " is required").c_str(), nullptr);
         }
     }
-    return -1;
+    return 0;
+}
+
+}  // namespace
+
+int parse_options(int argc, char** argv, Options* opt)
+{
+    std::string err;
+    const int r = parse(argc, argv, 1, true, opt, &err);
+    if (r == 2) {
+        std::fprintf(stderr, "%s\ntry 'it2sim --help'\n", err.c_str());
+    }
+    return r == 0 ? -1 : r == 1 ? 0 : 2;
+}
+
+bool parse_run_options(int argc, const char* const* argv, Options* opt, std::string* err)
+{
+    return parse(argc, argv, 0, false, opt, err) == 0;
 }
 
 }  // namespace it2sim

@@ -29,4 +29,10 @@ struct Options {
 // --help, 2 after a usage error, with the message printed).
 int parse_options(int argc, char** argv, Options* opt);
 
+// The library's parse (include/it2sim.h): argv holds options only, no
+// program name, and the modes (--help, --check, --print-config,
+// --list-options) are refused. Prints nothing: false with the error line
+// in *err.
+bool parse_run_options(int argc, const char* const* argv, Options* opt, std::string* err);
+
 }  // namespace it2sim

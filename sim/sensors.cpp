@@ -19,6 +19,14 @@ RangeSensor::RangeSensor(const World& world, const SensorErrors& errors, uint64_
 {
 }
 
+void RangeSensor::reseed(uint64_t seed)
+{
+    seed_ = seed;
+    noise_rng_ = Rng(seed, kNoiseStream);
+    dropout_rng_ = Rng(seed, kDropoutStream);
+    probing_ = false;
+}
+
 void RangeSensor::begin_probe(int after_episode)
 {
     probe_noise_rng_ = Rng(seed_, probe_stream(kNoiseStream, after_episode));

@@ -38,6 +38,9 @@ public:
     // noise, clipped >= 0; then the dropout.
     std::array<float, kBeams> read(const Robot& robot);
 
+    // Start the noise and dropout streams afresh, as constructed with seed.
+    void reseed(uint64_t seed);
+
     // Periodic evaluation episodes (--eval-every) draw their noise and
     // dropout from streams of their own, started afresh for each
     // (probe_stream): training reads the same with or without them, and

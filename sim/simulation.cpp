@@ -12,159 +12,204 @@ namespace {
 int8_t end_kind(Outcome o)
 {
     switch (o) {
-    case Outcome::goal: return it2nav::episode_event_t::GOAL;
-    case Outcome::collision: return it2nav::episode_event_t::COLLISION;
-    case Outcome::aborted: return it2nav::episode_event_t::ABORTED;
-    default: return it2nav::episode_event_t::TIMEOUT;
+    case Outcome::goal: return IT2SIM_EVENT_GOAL;
+    case Outcome::collision: return IT2SIM_EVENT_COLLISION;
+    case Outcome::aborted: return IT2SIM_EVENT_ABORTED;
+    default: return IT2SIM_EVENT_TIMEOUT;
     }
 }
 
 }  // namespace
 
 Simulation::Simulation(const Options& opt, const Map& map, Robot& robot, RangeSensor& sensor,
-                       Actuators& actuators, Link& link)
-    : opt_(opt), map_(map), robot_(robot), sensor_(sensor), actuators_(actuators), link_(link)
+                       Actuators& actuators)
+    : opt_(opt), map_(map), robot_(robot), sensor_(sensor), actuators_(actuators)
 {
 }
 
-int Simulation::run()
+const hal_frame& Simulation::frame()
 {
-    bool ok = true;
-    for (int i = 0; ok && i < opt_.episodes; ++i) {
-        ok = run_episode(i, Kind::training);
-        if (ok && opt_.eval_every > 0 && (i + 1) % opt_.eval_every == 0) {
-            ok = run_probe(i + 1);
+    if (phase_ == Phase::before) {
+        if (opt_.episodes > 0) {
+            begin_episode(0, Kind::training);
+        } else {
+            begin_episode(0, Kind::final_eval);
         }
     }
-    if (ok) {
-        ok = run_episode(opt_.episodes, Kind::final_eval);
-    }
-    // The done frame ends the run for the controller, also after an abort:
-    // a controller that was only stalled stops instead of waiting on.
-    const EpisodeRecord& last = ok ? record_.eval->episode : *record_.aborted;
-    it2nav::sensor_frame_t done = make_frame(episode_, last.steps, kind_, Outcome::none);
-    done.done = 1;
-    const it2nav::robot_pose_t pose = make_pose(done, Move{});  // standing still
-    for (int k = 0; k < kDoneRepeats; ++k) {
-        link_.publish(done, pose);
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    record_.complete = ok;
-    record_.dropped = link_.drops();
-    const Drops& d = record_.dropped;
-    if (d.bad_crc + d.wrong_run + d.other_controller + d.unexpected_seq > 0) {
-        // Undecodable ones are on main's "refused motor commands" line.
-        std::fprintf(stderr,
-                     "warning: it2sim: dropped motor commands: %ld bad CRC, %ld wrong run id, "
-                     "%ld other controller, %ld unexpected seq\n",
-                     d.bad_crc, d.wrong_run, d.other_controller, d.unexpected_seq);
-    }
-    return ok ? 0 : 3;
+    return frame_;
 }
 
-bool Simulation::run_probe(int after_episode)
+void Simulation::answer(const Command& cmd)
 {
-    sensor_.begin_probe(after_episode);
-    actuators_.begin_probe(after_episode);
-    const bool ok = run_episode(after_episode, Kind::probe);
-    sensor_.end_probe();
-    actuators_.end_probe();
-    return ok;
+    if (phase_ != Phase::episode) {
+        return;
+    }
+    if (step_ > 0) {
+        rec_.reward += cmd.reward;
+    }
+    if (flag_ != Outcome::none) {
+        end_episode();  // the answer to the terminal frame carried the last reward
+        begin_next();
+        return;
+    }
+    move(cmd);
 }
 
-bool Simulation::run_episode(int index, Kind kind)
+void Simulation::abort()
 {
-    const bool eval = kind != Kind::training;
-    episode_ = next_episode_++;
-    kind_ = kind;
-    robot_.place(map_.start);
-    EpisodeRecord rec;
-    rec.index = index;
-    publish_event(it2nav::episode_event_t::START, rec, kind);
+    if (phase_ != Phase::episode) {
+        return;
+    }
+    // The robot stays where the last command left it; the episode ends
+    // here, as "aborted", and so does the run.
+    rec_.outcome = Outcome::aborted;
+    rec_.steps = step_;
+    rec_.sim_time_s = step_ * kDt;
+    emit(IT2SIM_EVENT_ABORTED);
+    record_.aborted = rec_;
+    record_.aborted_eval = kind_ != Kind::training;
+    print_progress(rec_, kind_, kind_ != Kind::training ? &ev_ : nullptr);
+    if (kind_ == Kind::probe) {
+        sensor_.end_probe();
+        actuators_.end_probe();
+    }
+    finish_run(rec_);
+}
 
-    EvalRecord ev;
-    if (eval) {
-        ev.path.push_back({robot_.pose().x, robot_.pose().y});
-        ev.min_clearance_m = robot_.clearance();
-    }
-    Move last;
-    Outcome flag = Outcome::none;
-    int step = 0;
-    for (;;) {
-        const it2nav::sensor_frame_t frame = make_frame(episode_, step, kind, flag);
-        Command cmd;
-        if (!link_.exchange(frame, make_pose(frame, last), kResendS, opt_.peer_timeout_s, &cmd)) {
-            std::fprintf(stderr,
-                         "error: it2sim: no motor command for frame %d within %g s (is the "
-                         "controller running?)\n",
-                         frame.seq, opt_.peer_timeout_s);
-            // The robot stays where the last command left it; the episode
-            // ends here, as "aborted", and so does the run.
-            rec.outcome = Outcome::aborted;
-            rec.steps = step;
-            rec.sim_time_s = step * kDt;
-            publish_event(it2nav::episode_event_t::ABORTED, rec, kind);
-            record_.aborted = rec;
-            record_.aborted_eval = eval;
-            print_progress(rec, kind, eval ? &ev : nullptr);
-            return false;
-        }
-        if (step > 0) {
-            rec.reward += cmd.reward;
-        }
-        if (flag != Outcome::none) {
-            break;  // the answer to the terminal frame carried the last reward
-        }
-        const Wheels w = actuators_.drive(cmd.left_mps, cmd.right_mps);
-        last = robot_.drive(w.left_mps, w.right_mps, kDt, map_.goal, kGoalRadius);
-        pace();
-        ++step;
-        ++sim_steps_;
-        flag = last.collision      ? Outcome::collision
-               : last.goal_reached ? Outcome::goal
-               : step >= opt_.max_steps ? Outcome::timeout
-                                        : Outcome::none;
-        if (eval) {
-            ev.path.push_back({robot_.pose().x, robot_.pose().y});
-            ev.path_length_m += last.length_m;
-            ev.min_clearance_m = std::min(ev.min_clearance_m, last.min_clearance_m);
-        }
-    }
-    rec.outcome = flag;
-    rec.steps = step;
-    rec.sim_time_s = step * kDt;
-    publish_event(end_kind(flag), rec, kind);
+void Simulation::reset(uint64_t seed)
+{
+    sensor_.reseed(seed);
+    actuators_.reseed(seed);
+    keep_record_ = false;
+    begin_episode(next_episode_, Kind::training);
+}
 
-    if (eval) {
-        ev.episode = rec;
-        ev.min_clearance_m = std::max(0.0, ev.min_clearance_m);
+bool Simulation::step(const Command& cmd)
+{
+    if (phase_ != Phase::episode || flag_ != Outcome::none) {
+        return false;
     }
-    if (kind == Kind::final_eval) {
-        record_.eval = ev;
-    } else if (kind == Kind::probe) {
-        ev.path.clear();
-        record_.evals.push_back({index, ev});
-    } else {
-        record_.episodes.push_back(rec);
-        if (flag == Outcome::goal) {
-            ++goals_;
-            if (!record_.first_goal_episode) {
-                record_.first_goal_episode = index;
-            }
-        }
-    }
-    print_progress(rec, kind, eval ? &ev : nullptr);
+    move(cmd);
     return true;
 }
 
-it2nav::sensor_frame_t Simulation::make_frame(int episode, int step, Kind kind, Outcome flag)
+void Simulation::begin_episode(int index, Kind kind)
 {
-    it2nav::sensor_frame_t f{};
+    if (kind == Kind::probe) {
+        sensor_.begin_probe(index);
+        actuators_.begin_probe(index);
+    }
+    phase_ = Phase::episode;
+    episode_ = next_episode_++;
+    kind_ = kind;
+    robot_.place(map_.start);
+    rec_ = EpisodeRecord{};
+    rec_.index = index;
+    emit(IT2SIM_EVENT_START);
+
+    ev_ = EvalRecord{};
+    if (kind != Kind::training) {
+        ev_.path.push_back({robot_.pose().x, robot_.pose().y});
+        ev_.min_clearance_m = robot_.clearance();
+    }
+    last_ = Move{};
+    flag_ = Outcome::none;
+    step_ = 0;
+    make_frame();
+}
+
+void Simulation::move(const Command& cmd)
+{
+    const Wheels w = actuators_.drive(cmd.left_mps, cmd.right_mps);
+    last_ = robot_.drive(w.left_mps, w.right_mps, kDt, map_.goal, kGoalRadius);
+    pace();
+    ++step_;
+    ++sim_steps_;
+    flag_ = last_.collision      ? Outcome::collision
+            : last_.goal_reached ? Outcome::goal
+            : step_ >= opt_.max_steps ? Outcome::timeout
+                                      : Outcome::none;
+    if (kind_ != Kind::training) {
+        ev_.path.push_back({robot_.pose().x, robot_.pose().y});
+        ev_.path_length_m += last_.length_m;
+        ev_.min_clearance_m = std::min(ev_.min_clearance_m, last_.min_clearance_m);
+    }
+    make_frame();
+}
+
+void Simulation::end_episode()
+{
+    rec_.outcome = flag_;
+    rec_.steps = step_;
+    rec_.sim_time_s = step_ * kDt;
+    emit(end_kind(flag_));
+
+    if (kind_ != Kind::training) {
+        ev_.episode = rec_;
+        ev_.min_clearance_m = std::max(0.0, ev_.min_clearance_m);
+    }
+    if (kind_ == Kind::final_eval) {
+        record_.eval = ev_;
+    } else if (kind_ == Kind::probe) {
+        ev_.path.clear();
+        record_.evals.push_back({rec_.index, ev_});
+    } else {
+        record_.episodes.push_back(rec_);
+        if (flag_ == Outcome::goal) {
+            ++goals_;
+            if (!record_.first_goal_episode) {
+                record_.first_goal_episode = rec_.index;
+            }
+        }
+    }
+    print_progress(rec_, kind_, kind_ != Kind::training ? &ev_ : nullptr);
+    if (kind_ == Kind::probe) {
+        sensor_.end_probe();
+        actuators_.end_probe();
+    }
+}
+
+// After training episode i: a probe when --eval-every divides i + 1, then
+// training episode i + 1, or the final evaluation after the last one.
+void Simulation::begin_next()
+{
+    const int index = rec_.index;
+    if (kind_ == Kind::final_eval) {
+        record_.complete = true;
+        finish_run(rec_);
+        return;
+    }
+    const int done = kind_ == Kind::probe ? index : index + 1;
+    if (kind_ == Kind::training && opt_.eval_every > 0 && done % opt_.eval_every == 0) {
+        begin_episode(done, Kind::probe);
+    } else if (done < opt_.episodes) {
+        begin_episode(done, Kind::training);
+    } else {
+        begin_episode(opt_.episodes, Kind::final_eval);
+    }
+}
+
+// The done frame ends the run for the controller, also after an abort: a
+// controller that was only stalled stops instead of waiting on.
+void Simulation::finish_run(const EpisodeRecord& last)
+{
+    phase_ = Phase::over;
+    step_ = last.steps;
+    flag_ = Outcome::none;
+    last_ = Move{};  // standing still
+    make_frame();
+    frame_.done = 1;
+}
+
+void Simulation::make_frame()
+{
+    hal_frame& f = frame_;
+    f = hal_frame{};
     f.utime = sim_steps_ * kDtMicros;
     f.seq = next_seq_++;
-    f.episode = episode;
-    f.step = step;
-    f.eval = static_cast<int8_t>(kind);
+    f.episode = episode_;
+    f.step = step_;
+    f.eval = static_cast<uint8_t>(kind_);
     const std::array<float, RangeSensor::kBeams> r = sensor_.read(robot_);
     std::copy(r.begin(), r.end(), f.ranges_m);
     f.range_max_m = static_cast<float>(RangeSensor::kRange);
@@ -172,46 +217,44 @@ it2nav::sensor_frame_t Simulation::make_frame(int episode, int step, Kind kind, 
     f.goal_dist_m = static_cast<float>(distance({p.x, p.y}, map_.goal));
     f.goal_angle_rad =
         static_cast<float>(wrap_angle(std::atan2(map_.goal.y - p.y, map_.goal.x - p.x) - p.theta));
-    f.collision = flag == Outcome::collision;
-    f.goal_reached = flag == Outcome::goal;
-    f.timeout = flag == Outcome::timeout;
+    f.collision = flag_ == Outcome::collision;
+    f.goal_reached = flag_ == Outcome::goal;
+    f.timeout = flag_ == Outcome::timeout;
     f.done = 0;
-    return f;
+
+    it2sim_pose& m = pose_;
+    m = it2sim_pose{};
+    m.utime = f.utime;
+    m.seq = f.seq;
+    m.episode = f.episode;
+    m.step = f.step;
+    m.x_m = static_cast<float>(p.x);
+    m.y_m = static_cast<float>(p.y);
+    m.theta_rad = static_cast<float>(p.theta);
+    m.v_mps = f.step > 0 ? static_cast<float>(last_.v_mps) : 0.0f;
+    m.omega_radps = f.step > 0 ? static_cast<float>(last_.omega_radps) : 0.0f;
 }
 
-it2nav::robot_pose_t Simulation::make_pose(const it2nav::sensor_frame_t& frame,
-                                           const Move& last) const
+void Simulation::emit(int8_t kind)
 {
-    it2nav::robot_pose_t m{};
-    m.utime = frame.utime;
-    m.seq = frame.seq;
-    m.episode = frame.episode;
-    m.step = frame.step;
-    m.x_m = static_cast<float>(robot_.pose().x);
-    m.y_m = static_cast<float>(robot_.pose().y);
-    m.theta_rad = static_cast<float>(robot_.pose().theta);
-    m.v_mps = frame.step > 0 ? static_cast<float>(last.v_mps) : 0.0f;
-    m.omega_radps = frame.step > 0 ? static_cast<float>(last.omega_radps) : 0.0f;
-    return m;
-}
-
-void Simulation::publish_event(int8_t event, const EpisodeRecord& e, Kind kind)
-{
-    it2nav::episode_event_t m{};
+    if (!sink_ || !keep_record_) {
+        return;
+    }
+    it2sim_event m{};
     m.utime = sim_steps_ * kDtMicros;
     m.seq = next_event_seq_++;
-    m.kind = event;
+    m.kind = kind;
     m.episode = episode_;
-    m.eval = static_cast<int8_t>(kind);
-    m.steps = e.steps;
-    m.reward = static_cast<float>(e.reward);
-    m.sim_time_s = static_cast<float>(e.sim_time_s);
-    link_.publish(m);
+    m.eval = static_cast<int8_t>(kind_);
+    m.steps = rec_.steps;
+    m.reward = static_cast<float>(rec_.reward);
+    m.sim_time_s = static_cast<float>(rec_.sim_time_s);
+    sink_(m);
 }
 
 void Simulation::print_progress(const EpisodeRecord& e, Kind kind, const EvalRecord* ev) const
 {
-    if (opt_.quiet) {
+    if (opt_.quiet || !keep_record_) {
         return;
     }
     if (kind == Kind::probe) {
