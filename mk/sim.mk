@@ -1,8 +1,17 @@
 # The Box2D simulator (sim/, C++17) and its software-in-the-loop tests.
 
+# The core (everything but the program and its LCM link) is the library
+# build/host/libit2sim.a behind sim/include/it2sim.h; it2sim is that
+# library plus main.cpp and link.cpp. Nothing is built twice.
 SIM       := $(HOST)/it2sim
+SIM_LIB   := $(HOST)/libit2sim.a
 SIM_SRCS  := $(sort $(wildcard sim/*.cpp))
+SIM_PROG_SRCS := sim/main.cpp sim/link.cpp
+SIM_CORE_SRCS := $(filter-out $(SIM_PROG_SRCS),$(SIM_SRCS))
+SIM_CORE_OBJS := $(SIM_CORE_SRCS:%.cpp=$(HOST)/obj/%.o)
 SIM_OBJS  := $(SIM_SRCS:%.cpp=$(HOST)/obj/%.o)
+# What a program linking the library also links (the library is C++).
+SIM_LIB_LIBS := -lbox2d -lstdc++ -lm
 # LCM_CXXFLAGS (mk/lcm.mk): the generated headers -isystem, and
 # -fno-strict-aliasing, which lcm_coretypes.h needs to decode floats.
 SIM_CXXFLAGS := $(HOST_CXXFLAGS) -Ihal/include $(VERSION_INC) $(LCM_CXXFLAGS)
@@ -22,7 +31,11 @@ $(HOST)/obj/sim/%.o: sim/%.cpp $(LCM_CPP_HDRS) mk/sim.mk
 	@mkdir -p $(@D)
 	$(CXX) $(SIM_CXXFLAGS) -MMD -MP -c $< -o $@
 
-$(SIM): $(SIM_OBJS)
+$(SIM_LIB): $(SIM_CORE_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(SIM): $(SIM_PROG_SRCS:%.cpp=$(HOST)/obj/%.o) $(SIM_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $^ -o $@ $(SIM_LIBS)
 

@@ -128,11 +128,15 @@ int it2sim_run_abort(it2sim_handle* sim)
 
 int it2sim_run_write(const it2sim_handle* sim, const char* path)
 {
-    if (!sim || !path) {
+    if (!sim) {
         return -1;
     }
+    const std::string to = path ? path : sim->inst->options().out_path;
+    if (to.empty()) {
+        return 0;
+    }
     try {
-        return write_report(path, sim->inst->run_info(), sim->inst->sim().record()) ? 0 : -1;
+        return write_report(to, sim->inst->run_info(), sim->inst->sim().record()) ? 0 : -1;
     } catch (const std::exception&) {
         return -1;
     }

@@ -15,7 +15,6 @@
 #include "hal.h"
 #include "hal_host.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,6 +57,7 @@ void hal_host_configure(const struct hal_host_cfg *cfg)
     if (!host_cfg.log_prefix) {
         host_cfg.log_prefix = "it2nav";
     }
+    hal_host_store_configure(host_cfg.params_path, host_cfg.log_prefix);
 }
 
 void hal_host_stats(struct hal_host_stats *out)
@@ -73,19 +73,6 @@ int64_t hal_host_ctl_id(void)
 int64_t hal_host_run_id(void)
 {
     return host_state == HOST_PAIRED ? host_run : 0;
-}
-
-void hal_log(const char *msg, int32_t value)
-{
-    fprintf(stderr, "%s: %s (%ld)\n", host_cfg.log_prefix, msg, (long)value);
-    fflush(stderr);
-}
-
-uint64_t hal_time_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
 }
 
 /* From the OS, never from a seed: two controllers on one bus must not share
@@ -348,49 +335,4 @@ void hal_motors_stop(void)
         stop.action = -1;
         hal_publish_command(&stop, 0);
     }
-}
-
-/* Write to a temporary file and rename, so a crash leaves the old blob. */
-int hal_params_store(const void *blob, size_t n)
-{
-    if (!host_cfg.params_path) {
-        return IT2_E_INVAL;
-    }
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", host_cfg.params_path) >= (int)sizeof tmp) {
-        return IT2_E_INVAL;
-    }
-    FILE *fp = fopen(tmp, "wb");
-    if (!fp) {
-        fprintf(stderr, "%s: %s: %s\n", host_cfg.log_prefix, tmp, strerror(errno));
-        return IT2_E_IO;
-    }
-    int ok = fwrite(blob, 1, n, fp) == n;
-    ok = (fclose(fp) == 0) && ok;
-    if (!ok || rename(tmp, host_cfg.params_path) != 0) {
-        fprintf(stderr, "%s: %s: cannot write parameters\n", host_cfg.log_prefix,
-                host_cfg.params_path);
-        remove(tmp);
-        return IT2_E_IO;
-    }
-    return IT2_OK;
-}
-
-int hal_params_load(void *buf, size_t cap, size_t *n)
-{
-    if (!host_cfg.params_path) {
-        return IT2_E_NODATA;
-    }
-    FILE *fp = fopen(host_cfg.params_path, "rb");
-    if (!fp) {
-        return errno == ENOENT ? IT2_E_NODATA : IT2_E_IO;
-    }
-    size_t got = fread(buf, 1, cap, fp);
-    int more = fgetc(fp) != EOF;
-    fclose(fp);
-    if (more) {
-        return IT2_E_CORRUPT; /* longer than any blob of this build */
-    }
-    *n = got;
-    return IT2_OK;
 }

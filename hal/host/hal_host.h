@@ -18,6 +18,11 @@ struct hal_host_cfg {
 /* Keep cfg (its strings must outlive the binding). */
 void hal_host_configure(const struct hal_host_cfg *cfg);
 
+/* The file behind hal_params_store/load (NULL: none) and the start of
+ * hal_log's lines: hal_host_store.c, shared with hal/inproc, which calls
+ * this itself; hal_host_configure calls it for hal/host. */
+void hal_host_store_configure(const char *params_path, const char *log_prefix);
+
 /* What the binding did with the messages it heard on IT2_SENSORS. The
  * dropped kinds (corrupt, bad_crc, wrong_run, bad_seq) are reported in
  * one line by hal_deinit when any is not 0; the others are the protocol

@@ -94,8 +94,10 @@ int it2sim_run_answer(it2sim_handle *sim, const struct hal_command *cmd);
  * the done frame is next. */
 int it2sim_run_abort(it2sim_handle *sim);
 
-/* Write the run's record (it2sim --out's JSON) to path; -1 with errno set
- * when it cannot be written. A run not over is written as incomplete. */
+/* Write the run's record (it2sim --out's JSON) to path, or with path NULL
+ * to the --out the handle was created with (nothing, and 0, without one);
+ * -1 with errno set when it cannot be written. A run not over is written
+ * as incomplete. */
 int it2sim_run_write(const it2sim_handle *sim, const char *path);
 
 /* ---- The episode ---- */

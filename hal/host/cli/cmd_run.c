@@ -10,36 +10,16 @@
 #include "hal.h"
 #include "hal_host.h"
 #include "it2_err.h"
+#include "run_app.h"
 #include "run_options.h"
 
-static uint8_t run_blob[IT2_MODELS_MAX_BLOB];
-
-static int run_params(struct it2_app *app, const char *path, int save)
-{
-    struct hal_host_cfg hc = { NULL, path, "it2nav" };
-    hal_host_configure(&hc);
-    int err = save ? it2_app_save(app, run_blob, sizeof run_blob)
-                   : it2_app_load(app, run_blob, sizeof run_blob);
-    if (err < 0) {
-        fprintf(stderr, "error: it2nav run: %s: cannot %s parameters (%s)\n", path,
-                save ? "save" : "load", it2_strerror(err));
-    }
-    return err;
-}
-
-/* What the loop made of its input and what the binding kept from it, once,
- * on one line (docs/design.md, "Bad input"). */
+/* The firmware's counters and what the binding kept from the bus, once,
+ * on one line. */
 static void run_counters(const struct it2_app *app)
 {
-    const char *names[32];
-    uint32_t values[32];
-    unsigned n = it2_app_counters(app, names, values, 32u);
     struct hal_host_stats hs;
     hal_host_stats(&hs);
-    fprintf(stderr, "it2nav: counters:");
-    for (unsigned i = 0; i < n && i < 32u; i++) {
-        fprintf(stderr, " %s=%lu", names[i], (unsigned long)values[i]);
-    }
+    run_app_counters(stderr, app);
     fprintf(stderr, " host_frames=%lu host_repeats=%lu host_stale=%lu host_corrupt=%lu "
             "host_claims=%lu\n", (unsigned long)hs.frames, (unsigned long)hs.repeats,
             (unsigned long)hs.stale, (unsigned long)hs.corrupt, (unsigned long)hs.claims);
@@ -58,7 +38,7 @@ int cmd_run(int argc, char **argv)
                 it2_algo_name((enum it2_algo)o.run.algo));
         return 2;
     }
-    if (o.params_in && run_params(&app, o.params_in, 0) < 0) {
+    if (o.params_in && run_app_params(&app, o.params_in, 0, "it2nav run") < 0) {
         return 1;
     }
     struct hal_host_cfg hc = { o.lcm_url, NULL, "it2nav" };
@@ -80,7 +60,7 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "error: it2nav run: control loop stopped (%s)\n", it2_strerror(err));
         return 1;
     }
-    if (o.params_out && run_params(&app, o.params_out, 1) < 0) {
+    if (o.params_out && run_app_params(&app, o.params_out, 1, "it2nav run") < 0) {
         return 1;
     }
     return 0;
