@@ -150,6 +150,7 @@ clean: ## remove build/
 #   host   the host HAL and LCM codecs, appended to the command line
 #   sim    the simulator $(SIM), its library $(SIM_LIB) and the SIL suite
 #   inproc the in-process binding and build/host/it2inproc
+#   env    the learning environment's library build/host/libit2env.so
 #   net    the network tests under other configurations
 #   mcu    the Cortex-M4F image, its tests, `make size`, `make pil`
 #   consts the robot's constants and the UART protocol checked across C,
@@ -160,7 +161,7 @@ clean: ## remove build/
 #   bench  `make bench` (uses sim-bench)
 #   fuzz   `make fuzz`, the libFuzzer targets; their smoke runs in the tiers
 #   asan   `make test-asan`, the unit and SIL tiers under ASan and UBSan
-MK_FRAGMENTS := version lcm cli host sim inproc net mcu consts paper viz run bench fuzz asan soak lint
+MK_FRAGMENTS := version lcm cli host sim inproc env net mcu consts paper viz run bench fuzz asan soak lint
 include $(MK_FRAGMENTS:%=mk/%.mk)
 # A new fragment goes in the list above, in its place: never left out.
 MK_UNLISTED := $(filter-out $(MK_FRAGMENTS:%=mk/%.mk),$(wildcard mk/*.mk))

@@ -22,3 +22,6 @@ $(INPROC_OBJS): $(HOST)/obj/%.o: %.c
 $(INPROC): $(INPROC_OBJS) $(INPROC_HOST_OBJS) $(SIM_LIB) $(FW_LIB)
 	@mkdir -p $(@D)
 	$(CC) $^ -o $@ $(SIM_LIB_LIBS)
+
+# The SIL suite runs both transports (tests/sil/ctl_cases.py).
+$(SIL_RUNNER): $(INPROC)

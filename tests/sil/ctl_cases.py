@@ -259,7 +259,7 @@ def test_short_training_run_writes_a_valid_result():
         assert list(r) == ["map", "algo", "seed", "noise", "episodes",
                            "first_goal_episode", "eval", "complete", "evals",
                            "greedy_goal_episode", "config", "map_sha256",
-                           "config_id", "version"], list(r)
+                           "config_id", "version", "transport"], list(r)
         assert r["complete"] is True
         assert r["algo"] == "it2fnn-q" and r["seed"] == 4 and r["noise"] == 0.05
         assert [e["index"] for e in r["episodes"]] == [0, 1, 2]
@@ -365,6 +365,54 @@ def test_same_seed_same_result_bytes_for_every_algorithm():
             ra = open(os.path.join(a, "result.json"), "rb").read()
             rb = open(os.path.join(b, "result.json"), "rb").read()
             assert ra == rb, algo
+
+
+def run_on(transport, out, map_name, algo, episodes, seed, *extra):
+    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
+                        "--algo", algo, "--episodes", str(episodes), "--seed", str(seed),
+                        "--out", out, "--quiet", "--transport", transport, *extra],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, (transport, p.stderr)
+    with open(os.path.join(out, "result.json")) as f:
+        r = json.load(f)
+    with open(os.path.join(out, "params.bin"), "rb") as f:
+        return r, f.read()
+
+
+def same_on_both_transports(out, map_name, algo, episodes, seed, *extra):
+    """The run over LCM and in one process (under out/lcm, out/inproc): the
+    same episodes, evaluations and parameters, byte for byte; the
+    transport recorded, the config_id the same."""
+    runs = {}
+    for t in ("lcm", "inproc"):
+        d = os.path.join(out, t)
+        runs[t] = run_on(t, d, map_name, algo, episodes, seed, *extra)
+    (a, pa), (b, pb) = runs["lcm"], runs["inproc"]
+    label = (map_name, algo, extra)
+    for key in ("episodes", "eval", "evals", "first_goal_episode", "complete"):
+        assert json.dumps(a[key]) == json.dumps(b[key]), (label, key)
+    assert pa == pb, (label, "params.bin")
+    assert (a["transport"], b["transport"]) == ("lcm", "inproc")
+    assert a["config_id"] == b["config_id"] and a["config"] == b["config"], label
+
+
+@case
+def test_both_transports_give_the_same_run_for_every_algorithm_with_noise():
+    for algo, extra in (("it2fnn-q", ("--noise", "0.05", "--eval-every", "2")),
+                        ("fnn-q", ("--actuator-noise", "0.1", "--dropout", "0.1")),
+                        ("fnn-q81", ("--noise", "0.05", "--range-origin", "surface")),
+                        ("bp-q", ("--noise", "0.05", "--sarsa"))):
+        with tempfile.TemporaryDirectory() as out:
+            same_on_both_transports(out, "default", algo, 4, 11, *extra)
+
+
+@case
+def test_both_transports_give_the_same_run_with_the_detour_and_saved_parameters():
+    with tempfile.TemporaryDirectory() as out:
+        same_on_both_transports(out, "u-trap", "it2fnn-q", 5, 5, "--detour-stall", "50")
+        params = os.path.join(out, "lcm", "params.bin")
+        same_on_both_transports(os.path.join(out, "greedy"), "u-trap", "it2fnn-q", 0, 6,
+                                "--detour-stall", "50", "--params-in", params)
 
 
 def detour_map_run(out, map_name, seed, timeout, *extra):

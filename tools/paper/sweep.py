@@ -429,7 +429,10 @@ def run_sweep(a, out=sys.stdout):
         if key in keys and keys[key] != path:
             raise UsageError(f"--maps: {keys[key]} and {path} share the name {key}")
         keys[key] = path
-    cells = [Cell(path, key, algo, noise, a.episodes, a.sarsa, getattr(a, "experiment_arg", ()))
+    # The transport changes no result and no config_id: runs of either count.
+    extra = list(getattr(a, "experiment_arg", ())) + ["--transport",
+                                                      getattr(a, "transport", "inproc")]
+    cells = [Cell(path, key, algo, noise, a.episodes, a.sarsa, extra)
              for key, path in sorted(keys.items())
              for algo in sorted(a.algos, key=algo_rank)
              for noise in a.noise]
