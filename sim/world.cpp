@@ -1,5 +1,7 @@
 #include "world.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -78,20 +80,53 @@ void World::add(const b2Shape& shape, int obstacle)
 {
     fixtures_.push_back(ground_->CreateFixture(&shape, 0.0f));
     owner_.push_back(obstacle);
+    b2AABB box;
+    shape.ComputeAABB(&box, ground_->GetTransform(), 0);
+    boxes_.push_back(box);
 }
 
+namespace {
+
+// Distance from p to box: never more than to anything inside it.
+float box_distance(const b2AABB& box, const b2Vec2& p)
+{
+    const float dx = std::max({box.lowerBound.x - p.x, 0.0f, p.x - box.upperBound.x});
+    const float dy = std::max({box.lowerBound.y - p.y, 0.0f, p.y - box.upperBound.y});
+    return std::sqrt(dx * dx + dy * dy);
+}
+
+// A fixture whose box is this much farther than the nearest distance found
+// is not measured: far more than b2Distance's error, so the answer is the
+// one measuring every fixture gives, bit for bit.
+constexpr float kCullMarginM = 1e-3f;
+
+}  // namespace
+
+// The fixtures nearest by their boxes first, and b2Distance (GJK, the hot
+// spot of a move: it runs for every sub-step) only for those whose box is
+// nearer than the best distance so far. Ties go to the lower fixture
+// index, as a scan in index order with a strict < gives them.
 World::Nearest World::nearest(Point p) const
 {
     const b2Vec2 point = vec(p);
+    order_.clear();
+    for (size_t i = 0; i < fixtures_.size(); ++i) {
+        order_.emplace_back(box_distance(boxes_[i], point), i);
+    }
+    std::sort(order_.begin(), order_.end());
+
     b2DistanceInput in;
     in.proxyA.Set(&point, 1, 0.0f);
     in.transformA.SetIdentity();
     in.transformB = ground_->GetTransform();
     in.useRadii = true;
-
     Nearest best;
     best.distance_m = std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < fixtures_.size(); ++i) {
+    size_t best_index = fixtures_.size();
+    for (const auto& [bound, i] : order_) {
+        if (bound > best.distance_m + kCullMarginM) {
+            break;  // sorted: every box after this one is farther still
+        }
         const b2Shape* shape = fixtures_[i]->GetShape();
         in.proxyB.Set(shape, 0);
         // Box2D pads polygons with a skin of b2_polygonRadius (1 cm) for
@@ -104,9 +139,10 @@ World::Nearest World::nearest(Point p) const
         cache.count = 0;
         b2DistanceOutput out;
         b2Distance(&out, &cache, &in);
-        if (out.distance < best.distance_m) {
+        if (out.distance < best.distance_m || (out.distance == best.distance_m && i < best_index)) {
             best.distance_m = out.distance;
             best.obstacle = owner_[i];
+            best_index = i;
         }
     }
     return best;

@@ -3,6 +3,7 @@
 // and the robot's kinematic body is placed by hand (see robot.hpp).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <box2d/box2d.h>
@@ -42,6 +43,10 @@ private:
     b2Body* ground_ = nullptr;            // static: every wall and obstacle fixture
     std::vector<b2Fixture*> fixtures_;    // owned by world_
     std::vector<int> owner_;              // obstacle index per fixture, -1 = wall
+    std::vector<b2AABB> boxes_;           // each fixture's bounding box, skin included
+    // nearest()'s work list: (lower bound, fixture), kept to spare an
+    // allocation per call.
+    mutable std::vector<std::pair<float, size_t>> order_;
 };
 
 // Throws MapError when the start disc (radius robot_radius) overlaps an
