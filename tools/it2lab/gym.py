@@ -18,7 +18,8 @@ collision; truncated at max_steps (2000), the firmware's timeout.
 
 info: "state" (the firmware's 4 network inputs at the frame), "d_min" (the
 smallest range), "pose" (x, y, theta), "step", "action" (the action driven:
-the shield may replace the one asked for) and "shielded".
+the shield may replace the one asked for), "shielded", "goal" and
+"collision" (what the move ended in).
 
 reset(seed=S) starts the noise streams from S itself, as `tools/experiment
 --seed S` starts its first episode; reset() draws the next seed from the
@@ -146,7 +147,8 @@ class It2NavEnv(gymnasium.Env):
         i = self._info
         return {"state": np.array(i.state, dtype=np.float32), "d_min": i.d_min_m,
                 "pose": (i.x_m, i.y_m, i.theta_rad), "step": i.step, "action": i.action,
-                "shielded": bool(i.shielded)}
+                "shielded": bool(i.shielded), "goal": bool(i.goal),
+                "collision": bool(i.collision)}
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
