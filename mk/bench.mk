@@ -6,9 +6,10 @@
 #
 #   make bench                  table on stdout, build/bench/bench.json
 #   make bench BENCH_REPS=31    more repetitions per row (default 15)
-#   make bench BENCH_SIM=0      without the loop-rate rows (LCM, simulator, closed loop)
+#   make bench BENCH_SIM=0      without the loop-rate rows (LCM, simulator, closed loop,
+#                               the in-process loop, Gymnasium)
 #   make bench BENCH_SYSTEM=0   without the whole-program rows (MCU steps, make run,
-#                               make pil, the 30 x 3 sweep: about 4 minutes)
+#                               make pil, the paper's sweep)
 #   make bench BENCH_SWEEP=0    those rows without the sweep
 
 BENCH_DIR   := $(BUILD)/bench
@@ -23,7 +24,8 @@ BENCH_HOST_SRCS := tests/bench/bench_host.c tests/bench/bench_km.c \
 # The loop-rate rows: a bare LCM ping-pong (tests/bench/lcm_pingpong.c),
 # it2sim against a trivial responder, the closed loop (bench_loop.py).
 BENCH_PINGPONG := $(BENCH_DIR)/lcm_pingpong
-BENCH_LOOP_DEPS := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_PINGPONG) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) lcm-net)
+BENCH_LOOP_DEPS := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_PINGPONG) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) lcm-net \
+                   $(HOST)/it2inproc $(BENCH_DIR)/bench_inproc $(GYM_STAMP) $(ENV_LIB))
 BENCH_LOOP_JSON := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_DIR)/loop.json)
 
 # The whole-program rows (bench_system.py): `make size`'s QEMU bench, then
@@ -31,6 +33,20 @@ BENCH_LOOP_JSON := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_DIR)/loop.json)
 BENCH_SYSTEM ?= 1
 BENCH_SWEEP  ?= 1
 BENCH_SYSTEM_JSON := $(if $(filter 1,$(BENCH_SYSTEM)),$(BENCH_DIR)/system.json)
+
+# The in-process loop and its compute bound (tests/bench/bench_inproc.c):
+# the firmware, hal/inproc and the simulator library, as it2inproc links them.
+BENCH_INPROC := $(BENCH_DIR)/bench_inproc
+BENCH_INPROC_JSON := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_DIR)/inproc.json)
+BENCH_GYM_JSON := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_DIR)/gym.json)
+BENCH_INPROC_OBJS := $(HOST)/obj/hal/inproc/hal_inproc.o $(HOST)/obj/hal/host/hal_host_store.o \
+                     $(HOST)/obj/hal/host/hal_host_params.o
+
+$(BENCH_INPROC): tests/bench/bench_inproc.c tests/bench/bench_util.c $(BENCH_HDR) \
+                 $(BENCH_INPROC_OBJS) $(SIM_LIB) $(FW_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_C99_CFLAGS) $(FW_INC) -Ihal/inproc -Isim/include tests/bench/bench_inproc.c \
+	  tests/bench/bench_util.c $(BENCH_INPROC_OBJS) $(SIM_LIB) $(FW_LIB) $(SIM_LIB_LIBS) -o $@
 
 $(BENCH_PINGPONG): tests/bench/lcm_pingpong.c $(LCM_STAMP)
 	@mkdir -p $(@D)
@@ -85,13 +101,16 @@ bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's
 	$(VENV_PY) tests/bench/bench_pyit2fls.py --cases $(BENCH_DIR)/km_cases.txt --reps $(BENCH_REPS) \
 	  --json $(BENCH_DIR)/pyit2fls.json && \
 	$(if $(BENCH_LOOP_JSON),PYTHONPATH=$(LCM_PY_DIR) $(VENV_PY) tests/bench/bench_loop.py \
-	  --pingpong $(BENCH_PINGPONG) --sim $(SIM) --json $(BENCH_LOOP_JSON) --reps 5 --episodes 50 &&) \
+	  --pingpong $(BENCH_PINGPONG) --sim $(SIM) --json $(BENCH_LOOP_JSON) --reps 5 --episodes 50 && \
+	  $(BENCH_INPROC) --map maps/default.json --episodes 50 --reps 5 --json $(BENCH_INPROC_JSON) && \
+	  $(VENV_PY) tests/bench/bench_gym.py --json $(BENCH_GYM_JSON) --reps 5 &&) \
 	$(if $(BENCH_SYSTEM_JSON),$(MAKE) --no-print-directory size > $(BENCH_DIR)/size.txt && \
 	  $(VENV_PY) tests/bench/bench_system.py --mcu $(MCU)/bench.json --json $(BENCH_SYSTEM_JSON) \
 	    $(if $(filter 1,$(BENCH_SWEEP)),,--no-sweep) &&) \
 	$(VENV_PY) tests/bench/bench_report.py --out $(BENCH_DIR)/bench.json --bench-bin $(BENCH_HOST) \
 	  --load-before "$$load" $(BENCH_DIR)/host.json $(BENCH_SETS:%=$(BENCH_DIR)/sets%/rules.json) \
-	  $(BENCH_DIR)/pyit2fls.json $(BENCH_LOOP_JSON) $(BENCH_SYSTEM_JSON)
+	  $(BENCH_DIR)/pyit2fls.json $(BENCH_LOOP_JSON) $(BENCH_INPROC_JSON) $(BENCH_GYM_JSON) \
+	  $(BENCH_SYSTEM_JSON)
 
 $(PYIT2FLS_STAMP): $(LCM_STAMP)
 	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input 'pyit2fls==$(PYIT2FLS_VERSION)'

@@ -81,10 +81,66 @@ def system_rows(rows, res, p):
         res["targets"].append({"target": "PIL >= %.0f x faster than %.2f ms/step" % (PIL_SPEEDUP, PIL_BEFORE_MS),
                                "n": "pil", "value": speedup, "limit": PIL_SPEEDUP,
                                "met": speedup >= PIL_SPEEDUP})
-    r = wall.get("sweep_30x3")
+    r = wall.get("sweep_paper")
     if r:
-        p("  tools/sweep, 30 seeds x 3 algorithms, 100 episodes, --jobs 2: %.0f s (%.1f s per run)" % (
-            r["median"], r["median"] / r["runs"]))
+        p("  make sweep (the paper's %d runs, --transport %s, 2 cores)     %6.0f s (%.2f s per run)" % (
+            r["runs"], r["transport"], r["median"], r["median"] / r["runs"]))
+        res["targets"].append({"target": "the paper's sweep <= %.0f s" % PAPER_SWEEP_S,
+                               "n": "%d runs" % r["runs"], "value": r["median"],
+                               "limit": PAPER_SWEEP_S, "met": r["median"] <= PAPER_SWEEP_S})
+
+
+# The in-process loop and Gymnasium targets (bench_inproc.c, bench_gym.py).
+INPROC_OVER_BOUND = 0.8
+INPROC_OVER_LCM = 10.0
+GYM_SINGLE = 30000.0
+GYM_BATCHED = 100000.0
+PAPER_SWEEP_S = 180.0
+
+
+def inproc_rows(rows, res, p):
+    """The in-process loop against its compute bound and the LCM loop;
+    Gymnasium's steps per second."""
+    ip = {r["name"]: r for r in rows if r["section"] == "inproc"}
+    lcm = {r["name"]: r for r in rows if r["section"] == "loop"}.get("closed_loop_it2fnn_q_steady")
+    if ip:
+        p("")
+        p("in-process loop (hal/inproc), IT2FNN-Q training, default map, %d frames (median [min, max])"
+          % ip["loop"]["frames"])
+        p("  loop, frames/s                             %8.0f [%6.0f, %6.0f]" % (
+            ip["loop"]["median"], ip["loop"]["min"], ip["loop"]["max"]))
+        p("  firmware step alone, ns                    %8.0f [%6.0f, %6.0f]" % (
+            ip["firmware_step"]["median"], ip["firmware_step"]["min"], ip["firmware_step"]["max"]))
+        p("  simulator step alone, ns                   %8.0f [%6.0f, %6.0f]" % (
+            ip["sim_step"]["median"], ip["sim_step"]["min"], ip["sim_step"]["max"]))
+        p("  compute bound 1 / (firmware + simulator)   %8.0f frames/s" % ip["bound"]["median"])
+        v = ip["loop_over_bound"]["median"]
+        p("  loop / compute bound: %.3f" % v)
+        res["targets"].append({"target": "in-process loop >= %.1f x compute bound" % INPROC_OVER_BOUND,
+                               "n": "inproc", "value": v, "limit": INPROC_OVER_BOUND,
+                               "met": v >= INPROC_OVER_BOUND})
+        if lcm:
+            v = ip["loop"]["median"] / lcm["median"]
+            p("  loop / LCM loop (steady): %.1f" % v)
+            res["ratios"].append({"n": 0, "name": "inproc_loop/lcm_loop_steady", "median": v,
+                                  "min": ip["loop"]["min"] / lcm["max"],
+                                  "max": ip["loop"]["max"] / lcm["min"]})
+            res["targets"].append({"target": "in-process loop >= %.0f x LCM loop" % INPROC_OVER_LCM,
+                                   "n": "steady", "value": v, "limit": INPROC_OVER_LCM,
+                                   "met": v >= INPROC_OVER_LCM})
+    gym = {r["name"]: r for r in rows if r["section"] == "gym"}
+    if gym:
+        p("")
+        p("Gymnasium It2Nav-v0, steps/s (median [min, max])")
+        for name, label, limit in (("single", "one env, gymnasium.make", GYM_SINGLE),
+                                   ("batched", "vector of %d in C, 2 threads" %
+                                    gym.get("batched", {}).get("envs", 0), GYM_BATCHED)):
+            r = gym.get(name)
+            if r:
+                p("  %-42s %8.0f [%6.0f, %6.0f]" % (label, r["median"], r["min"], r["max"]))
+                res["targets"].append({"target": "Gymnasium %s >= %.0f steps/s" % (name, limit),
+                                       "n": name, "value": r["median"], "limit": limit,
+                                       "met": r["median"] >= limit})
 
 
 def cpu_mhz():
@@ -300,6 +356,7 @@ def main():
             v = st["median"] / pp["median"]
             res["targets"].append({"target": "closed loop >= 0.9 x bare LCM ping-pong", "n": "steady",
                                    "value": v, "limit": 0.9, "met": v >= 0.9})
+    inproc_rows(rows, res, p)
     system_rows(rows, res, p)
     if res["targets"]:
         p("")

@@ -7,9 +7,9 @@
   pil     `make pil`'s run: ms per control step of the firmware in QEMU and
           of the same run on the host (tools/pil's and tools/experiment's
           wall time over their frames), both taken here;
-  sweep   wall time of a 30-seed x 3-algorithm sweep of 100 episodes on the
-          default map (tools/sweep, --jobs 2, into a fresh directory), once;
-          --no-sweep leaves it out (about 3 minutes on 2 cores).
+  sweep   wall time of `make sweep`, the paper's 330 runs (tools/sweep, its
+          default --transport inproc, --jobs 2, into a fresh directory),
+          once; --no-sweep leaves it out.
 
     bench_system.py --mcu FILE --json FILE [--reps R] [--no-sweep]
 """
@@ -73,15 +73,18 @@ def pil_row():
             "steps": int(m.group(1)), "host_ms_per_step": host_ms, "make_pil_s": dt}
 
 
-def sweep_row():
-    d = tempfile.mkdtemp(prefix="it2-bench-sweep-")
+def paper_sweep_row():
+    """`make sweep`: the paper's runs (3 algorithms x 30 seeds x 2 noise levels
+    on the default map, IT2FNN-Q x 30 seeds on five more maps), into a fresh
+    directory, at the sweep's default transport."""
+    d = tempfile.mkdtemp(prefix="it2-bench-paper-")
     try:
-        dt, _ = timed([os.path.join(ROOT, "tools/sweep"), "--algos", "it2fnn-q,fnn-q,bp-q",
-                       "--seeds", "1-30", "--maps", "maps/default.json", "--episodes", "100",
-                       "--noise", "0", "--jobs", "2", "--out", d])
+        dt, _ = timed(["make", "--no-print-directory", "sweep", "SWEEP_DIR=" + d, "JOBS=2"])
+        runs = sum(1 for _, _, files in os.walk(d) for f in files if f == "result.json")
     finally:
         shutil.rmtree(d, ignore_errors=True)
-    return {"section": "wall", "name": "sweep_30x3", "unit": "s", "median": dt, "runs": 90}
+    return {"section": "wall", "name": "sweep_paper", "unit": "s", "median": dt, "runs": runs,
+            "transport": "inproc"}
 
 
 def main():
@@ -93,7 +96,7 @@ def main():
     a = ap.parse_args()
     rows = mcu_rows(a.mcu) + [run_row(a.reps), pil_row()]
     if not a.no_sweep:
-        rows.append(sweep_row())
+        rows.append(paper_sweep_row())
     with open(a.json, "w") as f:
         json.dump({"rows": rows}, f, indent=1)
     return 0
