@@ -31,8 +31,8 @@
 # ($(LINT_TEST_SIL)), the MCU tier arm-gcc-fanalyzer ($(LINT_TEST_MCU)),
 # each tool a CMocka-like test; not in a sanitizer build (SAN_FLAGS set,
 # mk/asan.mk): static analysis does not change with it. After every
-# fragment whose flags and sources it reads (cli, host, sim, net, mcu,
-# bench).
+# fragment whose flags and sources it reads (cli, host, sim, inproc, env,
+# net, mcu, bench).
 
 LINT_DIR  := $(BUILD)/lint
 LINT_PLAN := $(LINT_DIR)/plan
@@ -73,6 +73,8 @@ $(call lint_run,cpp-fw-sets,cppcheck,firmware ($(LINT_SETS_FLAGS)),all,$(LINT_CP
 $(call lint_run,cpp-fake,cppcheck,hal/fake,all,$(LINT_CPP_HOST) $(call lint_cpp_flags,$(HOST_CFLAGS)),$(FAKE_SRCS))
 $(call lint_run,cpp-hosthal,cppcheck,hal/host,all,$(LINT_CPP_HOST) $(call lint_cpp_flags,$(HOSTHAL_CFLAGS)) -I$(LCM_C_DIR),$(HOSTHAL_SRCS))
 $(call lint_run,cpp-cli,cppcheck,hal/host/cli,all,$(LINT_CPP_HOST) $(call lint_cpp_flags,$(CLI_CFLAGS)),$(CLI_SRCS))
+$(call lint_run,cpp-inproc,cppcheck,hal/inproc,all,$(LINT_CPP_HOST) $(call lint_cpp_flags,$(INPROC_CFLAGS)),$(INPROC_SRCS))
+$(call lint_run,cpp-env,cppcheck,env,all,$(LINT_CPP_HOST) $(call lint_cpp_flags,$(HOST_C11_CFLAGS) $(FW_INC) -Isim/include),$(ENV_SRCS))
 $(call lint_run,cpp-mcu,cppcheck,hal/mcu ($(BOARD)),all,$(LINT_CPP_MCU) $(call lint_cpp_flags,$(MCU_CFLAGS)),$(LINT_MCU_SRCS))
 $(call lint_run,cpp-sim,cppcheck,sim,all,$(LINT_CPP_HOST) $(call lint_cpp_flags,$(SIM_CXXFLAGS)) -I$(LCM_CPP_DIR),$(SIM_SRCS))
 
@@ -98,6 +100,8 @@ $(call lint_run,gcc-fw-memcpy,gcc-fanalyzer,firmware (host; memcpy opaque),each,
 $(call lint_run,gcc-fake,gcc-fanalyzer,hal/fake,each,$(LINT_GCC_FW),$(FAKE_SRCS))
 $(call lint_run,gcc-hosthal,gcc-fanalyzer,hal/host,each,$(LINT_GCC) $(LINT_FANALYZER) $(call lint_cc_flags,$(HOSTHAL_CFLAGS)),$(HOSTHAL_SRCS))
 $(call lint_run,gcc-cli,gcc-fanalyzer,hal/host/cli,each,$(LINT_GCC) $(LINT_FANALYZER) $(call lint_cc_flags,$(CLI_CFLAGS)),$(CLI_SRCS))
+$(call lint_run,gcc-inproc,gcc-fanalyzer,hal/inproc,each,$(LINT_GCC) $(LINT_FANALYZER) $(call lint_cc_flags,$(INPROC_CFLAGS)),$(INPROC_SRCS))
+$(call lint_run,gcc-env,gcc-fanalyzer,env,each,$(LINT_GCC) $(LINT_FANALYZER) $(call lint_cc_flags,$(HOST_C11_CFLAGS) $(FW_INC) -Isim/include),$(ENV_SRCS))
 $(call lint_run,mcu-fw,arm-gcc-fanalyzer,firmware (MCU),each,$(LINT_MCU_FW),$(LINT_FW_CC))
 $(call lint_run,mcu-fw-memcpy,arm-gcc-fanalyzer,firmware (MCU; memcpy opaque),each,$(LINT_MCU_FW) -fno-builtin-memcpy,$(LINT_MEMCPY_CASTS))
 $(call lint_run,mcu-hal,arm-gcc-fanalyzer,hal/mcu ($(BOARD)),each,$(LINT_MCU_FW),$(LINT_MCU_SRCS))

@@ -6,11 +6,9 @@ Prints CMocka-like summary lines so tools/run-tests counts each case.
 Usage: run_gym.py [-j N] [SUBSTRING...]
 """
 import os
-import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 
@@ -24,9 +22,7 @@ import gymnasium  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import it2lab.gym as it2gym  # noqa: E402
-from common import lcm_url  # noqa: E402
 
-BUILD = os.environ.get("IT2_BUILD", os.path.join(ROOT, "build", "host"))
 MAPS = os.path.join(ROOT, "maps")
 CASES = []
 case = cmocka_runner.collector(CASES)
@@ -178,27 +174,16 @@ def test_the_vector_resets_an_ended_env_on_the_next_step():
 # --- the firmware's reward -------------------------------------------------
 
 def firmware_episode(seed, log):
-    """Episode 0 of a run of the firmware (it2nav run) against it2sim over
-    LCM, recorded by it2-record (it drops nothing) into log: the frames in
-    seq order and {seq: command} of the commands answering them."""
+    """Episode 0 of a run of the firmware against it2sim over LCM
+    (tools/experiment), recorded by tools/log (it2-record: it drops
+    nothing) into log: the frames in seq order and {seq: command} of the
+    commands answering them."""
     import lcm
     from it2nav import motor_command_t, sensor_frame_t
-    url = lcm_url.private_url(seed)
-    rec = subprocess.Popen([os.path.join(BUILD, "it2-record"), "--lcm-url", url, log],
-                           stderr=subprocess.DEVNULL)
-    time.sleep(0.5)   # subscribed before the first frame
-    ctl = subprocess.Popen([os.path.join(BUILD, "it2nav"), "run", "--lcm", url, "--seed",
-                            str(seed)], stderr=subprocess.DEVNULL)
-    try:
-        subprocess.run([os.path.join(BUILD, "it2sim"), "--map", os.path.join(MAPS, "default.json"),
-                        "--lcm", url, "--seed", str(seed), "--episodes", "1", "--quiet"],
-                       check=True, timeout=60)
-        ctl.wait(timeout=10)
-    finally:
-        for p in (ctl, rec):
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-            p.wait(timeout=10)
+    subprocess.run([sys.executable, os.path.join(ROOT, "tools", "log"), "--out", log, "--",
+                    "--map", os.path.join(MAPS, "default.json"), "--algo", "it2fnn-q",
+                    "--episodes", "1", "--seed", str(seed), "--quiet",
+                    "--out", os.path.dirname(log)], check=True, capture_output=True, timeout=120)
     frames, commands = {}, {}
     for e in lcm.EventLog(log, "r"):
         if e.channel == "IT2_SENSORS":

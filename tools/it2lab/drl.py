@@ -5,7 +5,8 @@ the way, written as result.json in the form of the project's other runs
 
   build/venv-drl/bin/python -m it2lab.drl run --algo dqn|ppo [--setting default|tuned]
         --map FILE [--maps-from-mapgen N] --seed S --steps N [--eval-every K] --out DIR
-  build/venv-drl/bin/python -m it2lab.drl study --out DIR [--jobs 2] [--seeds 1-10] ...
+  build/venv-drl/bin/python -m it2lab.drl study --out DIR [--jobs 2] [--budgets 1:1-10,10:1-5]
+        [--settings default,tuned] [--maps default,cluttered,corridor,mapgen]
 
 run: one training run. Every --eval-every environment steps (and at the
 end) the policy acts greedily (deterministic=True) for one episode on
@@ -275,15 +276,19 @@ def main(argv):
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--unit-steps", type=int, default=26000,
                    help="IT2FNN-Q's budget: its 100 training episodes on the default map")
-    s.add_argument("--seeds", default="1-10")
     s.add_argument("--settings", default="default", help="default, tuned or default,tuned")
-    s.add_argument("--budgets", default="1,10", help="multiples of --unit-steps")
+    s.add_argument("--budgets", default="1:1-10,10:1-10",
+                   help="multiples of --unit-steps, each with its seeds: 1:1-10,10:1-5")
+    s.add_argument("--maps", default=",".join(SHIPPED + ("mapgen",)),
+                   help="shipped map names and mapgen (across generated maps, zero-shot)")
     a = p.parse_args(argv)
     if a.cmd == "run":
         return run(a)
-    seeds = parse_seeds(a.seeds)
     a.algos = [(al, st) for st in a.settings.split(",") for al in ("dqn", "ppo")]
-    a.plan = [(int(b), list(SHIPPED) + ["mapgen"], seeds) for b in a.budgets.split(",")]
+    a.plan = []
+    for item in a.budgets.split(","):
+        budget, _, seeds = item.partition(":")
+        a.plan.append((int(budget), a.maps.split(","), parse_seeds(seeds or "1-10")))
     return study(a)
 
 

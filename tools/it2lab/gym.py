@@ -36,13 +36,15 @@ import gymnasium
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
+from common import robot   # hal.h's robot block: the beams, the actions, D
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LIB = os.environ.get("IT2_ENV_LIB", os.path.join(ROOT, "build", "host", "libit2env.so"))
 DEFAULT_MAP = os.path.join(ROOT, "maps", "default.json")
 
-N_OBS, N_ACTIONS, N_STATE = 17, 5, 4
-BEAMS = 15
-ACTION_NAMES = ("sharp left", "left", "straight", "right", "sharp right")
+N_OBS = robot.BEAMS + 2   # env/it2env.h's IT2ENV_OBS: the ranges, goal distance, bearing
+N_ACTIONS = robot.ACTIONS
+N_STATE = 4               # IT2ENV_STATE: the firmware's network inputs
 
 
 class Info(ctypes.Structure):
@@ -108,8 +110,8 @@ def observation_space(map_path):
     with open(map_path) as f:
         m = json.load(f)
     diagonal = math.hypot(float(m["width"]), float(m["height"]))
-    low = np.array([0.0] * BEAMS + [0.0, -math.pi], dtype=np.float32)
-    high = np.array([5.0] * BEAMS + [diagonal, math.pi], dtype=np.float32)
+    low = np.array([0.0] * robot.BEAMS + [0.0, -math.pi], dtype=np.float32)
+    high = np.array([robot.RANGE_MAX_M] * robot.BEAMS + [diagonal, math.pi], dtype=np.float32)
     return spaces.Box(low, high, dtype=np.float32)
 
 
