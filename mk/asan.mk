@@ -26,6 +26,10 @@
 # IT2_BUILD.
 
 ASAN_BUILD := build/asan
+# Left out: the Gymnasium suite loads libit2env.so into a Python that is not
+# sanitized, which ASan's runtime refuses (it must be loaded first); the
+# environment's C code runs sanitized in test_env (SIL tier) instead.
+ASAN_SKIP  = $(GYM_RUNNER)
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all \
               -fno-omit-frame-pointer
 ASAN_ENV   := ASAN_OPTIONS=detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1 \
@@ -44,4 +48,4 @@ test-asan: deps-unit deps-sil ## the unit and SIL tiers built with ASan and UBSa
 asan-tests:
 	@[ -n "$(strip $(SAN_FLAGS))" ] || { echo "error: asan-tests: run 'make test-asan'" >&2; exit 2; }
 	@$(MAKE) --no-print-directory test-build-unit test-build-sil
-	@$(ASAN_ENV) $(RUN_TESTS) $(TESTS_UNIT) $(TESTS_SIL)
+	@$(ASAN_ENV) $(RUN_TESTS) $(TESTS_UNIT) $(filter-out $(ASAN_SKIP),$(TESTS_SIL))

@@ -36,3 +36,13 @@ $(ENV_FW_LIB): $(FW_SRCS:%.c=$(PIC)/%.o)
 $(ENV_LIB): $(ENV_PIC_OBJS) $(ENV_FW_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -shared -Wl,--no-undefined -Wl,--exclude-libs,ALL $(ENV_PIC_OBJS) $(ENV_FW_LIB) -o $@ -lbox2d -lpthread -lm
+
+# The C API's suite (tests/env/test_env.c): the SIL tier (it needs Box2D),
+# and the sanitized build's only run of the environment (mk/asan.mk).
+ENV_TEST := $(HOST)/tests/test_env
+TESTS_SIL += $(ENV_TEST)
+
+$(ENV_TEST): tests/env/test_env.c $(ENV_PIC_OBJS) $(ENV_FW_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ienv -DTEST_MAP='"$(abspath maps/default.json)"' $< $(ENV_PIC_OBJS) \
+	  $(ENV_FW_LIB) -o $@ -lcmocka -lbox2d -lpthread -lstdc++ -lm
