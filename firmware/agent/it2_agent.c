@@ -44,9 +44,11 @@ void it2_agent_reset(struct it2_agent *ag)
     ag->has_prev = 0;
 }
 
+/* ag->q is still Q at the state where the replaced action was chosen. */
 void it2_agent_override(struct it2_agent *ag, unsigned a)
 {
     ag->a_prev = a;
+    ag->explored_prev = a != it2_policy_greedy(ag->q);
 }
 
 static float it2_max_q(const float q[IT2_N_OUT])
@@ -54,12 +56,17 @@ static float it2_max_q(const float q[IT2_N_OUT])
     return q[it2_policy_greedy(q)];
 }
 
-/* Step on the pending transition towards target. A refusal leaves the
- * model as it was; it is counted, and the robot goes on. */
-static void it2_agent_learn(struct it2_agent *ag, float target)
+/* Step on the pending transition, which got reward and bootstraps from
+ * next. A refusal leaves the model as it was; it is counted, and the
+ * robot goes on. */
+static void it2_agent_learn(struct it2_agent *ag, float reward, float next,
+                            int end)
 {
-    int err = ag->model.update(ag->model.net, ag->x_prev, ag->a_prev, target,
-                               &ag->td_error);
+    const struct it2_transition t = {
+        ag->x_prev, ag->a_prev, reward, ag->cfg.gamma, next,
+        ag->explored_prev, (uint8_t)(end != 0),
+    };
+    int err = ag->model.update(ag->model.net, &t, &ag->td_error);
     if (err == IT2_OK) {
         ag->updates++;
     } else {
@@ -74,14 +81,16 @@ int it2_agent_step(struct it2_agent *ag, const float x[IT2_N_IN],
     if (err < 0) {
         return err;
     }
+    unsigned greedy = it2_policy_greedy(ag->q);
     unsigned a = explore ? it2_policy_egreedy(ag->q, ag->cfg.epsilon, &ag->rng)
-                         : it2_policy_greedy(ag->q);
+                         : greedy;
     if (learn && ag->has_prev) {
-        float next = ag->cfg.sarsa ? ag->q[a] : it2_max_q(ag->q);
-        it2_agent_learn(ag, reward + ag->cfg.gamma * next);
+        float next = ag->cfg.sarsa ? ag->q[a] : ag->q[greedy];
+        it2_agent_learn(ag, reward, next, 0);
     }
     memcpy(ag->x_prev, x, sizeof ag->x_prev);
     ag->a_prev = a;
+    ag->explored_prev = a != greedy;
     ag->has_prev = 1;
     *action = a;
     return IT2_OK;
@@ -98,13 +107,10 @@ int it2_agent_end(struct it2_agent *ag, const float x[IT2_N_IN], float reward,
 {
     int err = ag->model.forward(ag->model.net, x, ag->q);
     if (err == IT2_OK && learn && ag->has_prev) {
-        float target = reward;
-        if (!terminal) {
-            /* SARSA has no next action at a timeout: bootstrap from the
-             * greedy one, as Q-learning does. */
-            target += ag->cfg.gamma * it2_max_q(ag->q);
-        }
-        it2_agent_learn(ag, target);
+        /* SARSA has no next action at a timeout: bootstrap from the
+         * greedy one, as Q-learning does. */
+        float next = terminal ? 0.0f : it2_max_q(ag->q);
+        it2_agent_learn(ag, reward, next, 1);
     }
     if (learn) {
         it2_agent_schedule(ag);

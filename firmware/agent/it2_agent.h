@@ -32,6 +32,7 @@ struct it2_agent {
     struct it2_rng rng;            /* exploration stream */
     float x_prev[IT2_N_IN];        /* state of the pending transition */
     unsigned a_prev;               /* action taken there */
+    uint8_t explored_prev;         /* a_prev was not the greedy action */
     uint8_t has_prev;              /* a transition waits for its reward */
     float q[IT2_N_OUT];            /* Q at the last state observed */
     float td_error;                /* TD error of the last update */
@@ -48,7 +49,8 @@ void it2_agent_init(struct it2_agent *ag, const struct it2_model *model,
 void it2_agent_reset(struct it2_agent *ag);
 
 /* The action chosen by the last it2_agent_step was replaced by a (a safety
- * layer's): the pending transition is the one actually driven. */
+ * layer's): the pending transition is the one actually driven, explored
+ * unless a is the greedy action. */
 void it2_agent_override(struct it2_agent *ag, unsigned a);
 
 /* A non-terminal state x was reached with `reward` for the pending

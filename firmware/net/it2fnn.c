@@ -599,10 +599,11 @@ static int model_forward(void *net, const float x[IT2_N_IN],
     return it2fnn_forward(net, x, q);
 }
 
-static int model_update(void *net, const float x[IT2_N_IN], unsigned a,
-                        float target, float *td_error)
+/* Traces and episodes are not this network's: the target is all it needs. */
+static int model_update(void *net, const struct it2_transition *t,
+                        float *td_error)
 {
-    return it2fnn_update(net, x, a, target, td_error);
+    return it2fnn_update(net, t->x, t->a, it2_transition_target(t), td_error);
 }
 
 static void model_scale_rates(void *net, float scale)

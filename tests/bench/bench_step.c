@@ -49,8 +49,10 @@ static double b_step_once(struct it2_model *m, long t)
     for (unsigned k = 1; k < IT2_N_OUT; k++) {
         mx = q[k] > mx ? q[k] : mx;
     }
-    m->update(m->net, xp, (unsigned)((t + B_STEPS - 1) % IT2_N_OUT),
-              0.01f + IT2_GAMMA * mx, &e);
+    const struct it2_transition tr = {
+        xp, (unsigned)((t + B_STEPS - 1) % IT2_N_OUT), 0.01f, IT2_GAMMA, mx, 0, 0,
+    };
+    m->update(m->net, &tr, &e);
     return (double)e;
 }
 

@@ -204,7 +204,8 @@ static __attribute__((noinline)) void time_model_calls(void)
         uint64_t t0 = board_clock_ticks();
         m->forward(m->net, x, q);
         uint64_t t1 = board_clock_ticks();
-        m->update(m->net, x, (unsigned)i % IT2_N_OUT, 0.1f, &td);
+        const struct it2_transition tr = { x, (unsigned)i % IT2_N_OUT, 0.1f, 0.0f, 0.0f, 0, 0 };
+        m->update(m->net, &tr, &td);
         uint64_t t2 = board_clock_ticks();
         timing_add(&fwd, (uint32_t)(t1 - t0));
         timing_add(&upd, (uint32_t)(t2 - t1));

@@ -142,13 +142,11 @@ static int load(void)
 }
 
 /* The learning step that never returns. */
-static __attribute__((noreturn)) int hang_update(void *net, const float x[IT2_N_IN], unsigned a, float target,
-                       float *td_error)
+static __attribute__((noreturn)) int hang_update(void *net, const struct it2_transition *t,
+                                                 float *td_error)
 {
     (void)net;
-    (void)x;
-    (void)a;
-    (void)target;
+    (void)t;
     (void)td_error;
     for (;;) {
         __asm__ volatile("" ::: "memory");

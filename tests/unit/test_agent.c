@@ -177,6 +177,67 @@ static void test_timeout_bootstraps_from_the_last_state(void **state)
     assert_float_equal(m.last_target, 0.05f + 0.9f * 0.6f, 1e-6f);
 }
 
+static void test_a_greedy_action_is_not_marked_explored(void **state)
+{
+    const float b[IT2_N_OUT] = {0.1f, 0.4f, -0.2f, 0.3f, 0.0f};
+    struct it2_agent ag;
+    struct stub_model m;
+    unsigned a;
+    agent_with(&ag, &m, b, 0);
+    it2_agent_step(&ag, x0, 0.0f, 1, 0, &a);
+    it2_agent_step(&ag, x1, 0.0f, 1, 0, &a);
+    assert_int_equal(m.n_updates, 1);
+    assert_int_equal(m.last_explored, 0);
+    assert_int_equal(m.last_end, 0);
+}
+
+static void test_an_exploratory_action_marks_its_transition_explored(void **state)
+{
+    const float b[IT2_N_OUT] = {0.1f, 0.4f, -0.2f, 0.3f, 0.0f};
+    struct it2_agent ag;
+    struct stub_model m;
+    unsigned a = 1;
+    agent_with(&ag, &m, b, 0);
+    /* Explore until the action taken is not the greedy one (1). */
+    for (int i = 0; i < 200 && a == 1; i++) {
+        it2_agent_reset(&ag);
+        it2_agent_step(&ag, x0, 0.0f, 1, 1, &a);
+    }
+    assert_true(a != 1);
+    it2_agent_step(&ag, x1, 0.0f, 1, 0, &a);
+    assert_int_equal(m.last_explored, 1);
+}
+
+static void test_a_replaced_action_is_explored_unless_it_is_the_greedy_one(void **state)
+{
+    const float b[IT2_N_OUT] = {0.1f, 0.4f, -0.2f, 0.3f, 0.0f};
+    struct it2_agent ag;
+    struct stub_model m;
+    unsigned a;
+    agent_with(&ag, &m, b, 0);
+    it2_agent_step(&ag, x0, 0.0f, 1, 0, &a);
+    it2_agent_override(&ag, 3u);
+    it2_agent_step(&ag, x0, 0.0f, 1, 0, &a);
+    assert_int_equal(m.last_action, 3u);
+    assert_int_equal(m.last_explored, 1);
+    it2_agent_override(&ag, 1u);
+    it2_agent_step(&ag, x0, 0.0f, 1, 0, &a);
+    assert_int_equal(m.last_action, 1u);
+    assert_int_equal(m.last_explored, 0);
+}
+
+static void test_the_last_transition_of_an_episode_is_marked_its_end(void **state)
+{
+    struct it2_agent ag;
+    struct stub_model m;
+    unsigned a;
+    agent_with(&ag, &m, NULL, 0);
+    it2_agent_step(&ag, x0, 0.0f, 1, 0, &a);
+    it2_agent_end(&ag, x1, 0.05f, 0, 1);
+    assert_int_equal(m.last_end, 1);
+    assert_float_equal(m.last_reward, 0.05f, 0.0f);
+}
+
 static void test_no_update_when_learning_is_off(void **state)
 {
     struct it2_agent ag;
@@ -263,6 +324,10 @@ int main(void)
         cmocka_unit_test(test_sarsa_target_bootstraps_from_the_action_taken),
         cmocka_unit_test(test_terminal_step_target_is_the_reward_alone),
         cmocka_unit_test(test_timeout_bootstraps_from_the_last_state),
+        cmocka_unit_test(test_a_greedy_action_is_not_marked_explored),
+        cmocka_unit_test(test_an_exploratory_action_marks_its_transition_explored),
+        cmocka_unit_test(test_a_replaced_action_is_explored_unless_it_is_the_greedy_one),
+        cmocka_unit_test(test_the_last_transition_of_an_episode_is_marked_its_end),
         cmocka_unit_test(test_no_update_when_learning_is_off),
         cmocka_unit_test(test_update_reduces_the_td_error_of_its_transition),
         cmocka_unit_test(test_refused_update_is_counted_and_the_robot_goes_on),

@@ -661,14 +661,14 @@ static void test_scaled_rates_take_a_proportionally_smaller_step(void **state)
     init(22u);
     it2fnn_model(&net, &m);
     struct it2fnn_params before = net.p;
-    assert_int_equal(m.update(m.net, x, 2, 1.0f, &e), IT2_OK);
+    assert_int_equal(update_towards(&m, x, 2, 1.0f, &e), IT2_OK);
     struct it2fnn_params full = net.p;
     net.p = before;
     m.params_written(m.net);
     m.scale_rates(m.net, 0.25f);
     assert_float_equal(net.rates.w, 0.25f * IT2_ETA_W, 0.0f);
     assert_float_equal(net.rates.sigma_min, IT2_SIGMA_FLOOR, 0.0f);
-    assert_int_equal(m.update(m.net, x, 2, 1.0f, &e), IT2_OK);
+    assert_int_equal(update_towards(&m, x, 2, 1.0f, &e), IT2_OK);
     for (unsigned r = 0; r < IT2_RULES; r++) {
         float d_full = full.w[2][r] - before.w[2][r];
         float d_quarter = net.p.w[2][r] - before.w[2][r];

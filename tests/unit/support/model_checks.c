@@ -25,6 +25,13 @@ static void assert_params_unchanged(const struct it2_model *m)
     assert_memory_equal(saved, m->params, m->params_size);
 }
 
+int update_towards(const struct it2_model *m, const float x[IT2_N_IN],
+                   unsigned a, float target, float *td_error)
+{
+    const struct it2_transition t = {x, a, target, 0.0f, 0.0f, 0, 0};
+    return m->update(m->net, &t, td_error);
+}
+
 static float q_at(const struct it2_model *m, const float x[IT2_N_IN], unsigned a)
 {
     float q[IT2_N_OUT];
@@ -38,8 +45,8 @@ void check_non_finite_targets_are_refused(const struct it2_model *m,
     float e;
     uint32_t before = *refused;
     save_params(m);
-    assert_int_equal(m->update(m->net, x_mid, 0, NAN, &e), IT2_E_RANGE);
-    assert_int_equal(m->update(m->net, x_mid, IT2_N_OUT - 1, INFINITY, &e), IT2_E_RANGE);
+    assert_int_equal(update_towards(m, x_mid, 0, NAN, &e), IT2_E_RANGE);
+    assert_int_equal(update_towards(m, x_mid, IT2_N_OUT - 1, INFINITY, &e), IT2_E_RANGE);
     assert_params_unchanged(m);
     assert_int_equal(*refused - before, 2);
 }
@@ -52,7 +59,7 @@ void check_non_finite_input_is_refused(const struct it2_model *m,
     uint32_t before = *refused;
     save_params(m);
     assert_int_equal(m->forward(m->net, x, q), IT2_E_RANGE);
-    assert_int_equal(m->update(m->net, x, 0, 0.1f, &e), IT2_E_RANGE);
+    assert_int_equal(update_towards(m, x, 0, 0.1f, &e), IT2_E_RANGE);
     assert_true(e == 0.0f);
     assert_params_unchanged(m);
     assert_int_equal(*refused - before, 1);
@@ -70,7 +77,7 @@ void check_binding(const struct it2_model *m, enum it2_algo algo,
     assert_non_null(m->params_written);
     m->params_written(m->net);
     assert_int_equal(m->forward(m->net, x_mid, q), IT2_OK);
-    assert_int_equal(m->update(m->net, x_mid, a, q[a] + delta, &e), IT2_OK);
+    assert_int_equal(update_towards(m, x_mid, a, q[a] + delta, &e), IT2_OK);
     assert_true(e == delta);
     float moved = q_at(m, x_mid, a) - q[a];
     assert_true(delta > 0.0f ? moved > 0.0f : moved < 0.0f);
@@ -80,7 +87,7 @@ int update_reduces_error(const struct it2_model *m, const float x[IT2_N_IN],
                          unsigned a, float target)
 {
     float e, before = target - q_at(m, x, a);
-    assert_int_equal(m->update(m->net, x, a, target, &e), IT2_OK);
+    assert_int_equal(update_towards(m, x, a, target, &e), IT2_OK);
     assert_true(e == before);
     float after = target - q_at(m, x, a);
     return after * after < before * before;

@@ -9,6 +9,11 @@
 
 #include "agent/it2_model.h"
 
+/* m's update on a transition from x by a whose target is target (r =
+ * target, nothing to bootstrap, not explored, not an episode's end). */
+int update_towards(const struct it2_model *m, const float x[IT2_N_IN],
+                   unsigned a, float target, float *td_error);
+
 /* Updates towards a NaN and an infinite target are refused: the
  * parameters stay as they were and two refusals are counted. */
 void check_non_finite_targets_are_refused(const struct it2_model *m,

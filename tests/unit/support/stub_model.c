@@ -17,15 +17,20 @@ static int stub_forward(void *net, const float x[IT2_N_IN], float q[IT2_N_OUT])
     return IT2_OK;
 }
 
-static int stub_update(void *net, const float x[IT2_N_IN], unsigned a,
-                       float target, float *td_error)
+static int stub_update(void *net, const struct it2_transition *t, float *td_error)
 {
     struct stub_model *m = net;
+    const float *x = t->x;
+    unsigned a = t->a;
+    float target = it2_transition_target(t);
     float q[IT2_N_OUT];
     stub_forward(net, x, q);
     m->n_updates++;
     m->last_action = a;
     m->last_target = target;
+    m->last_reward = t->reward;
+    m->last_explored = t->explored;
+    m->last_end = t->end;
     memcpy(m->last_x, x, sizeof m->last_x);
     *td_error = target - q[a];
     if (m->refuse) {

@@ -11,8 +11,11 @@ struct stub_model {
     float rate;
     int refuse;            /* 1: every update returns IT2_E_RANGE */
     unsigned n_updates;    /* update calls */
-    unsigned last_action;  /* arguments of the last update */
-    float last_target;
+    unsigned last_action;  /* the last update's transition */
+    float last_target;     /* its r + gamma next */
+    float last_reward;
+    int last_explored;
+    int last_end;
     float last_x[IT2_N_IN];
     unsigned n_scales;     /* scale_rates calls */
     float last_scale;      /* argument of the last one */
