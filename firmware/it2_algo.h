@@ -10,8 +10,9 @@ enum it2_algo {
     IT2_ALGO_FNN_Q = 2,    /* "fnn-q": the type-1 FNN baseline */
     IT2_ALGO_BP_Q = 3,     /* "bp-q": the MLP baseline */
     IT2_ALGO_FNN_Q81 = 4,  /* "fnn-q81": the type-1 FNN on the IT2FNN's sets */
+    IT2_ALGO_STREAM_Q = 5, /* "stream-q": StreamQ(lambda), an MLP with ObGD */
 };
 
-#define IT2_ALGO_COUNT 4
+#define IT2_ALGO_COUNT 5
 
 #endif /* IT2_ALGO_H */

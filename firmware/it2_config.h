@@ -65,6 +65,13 @@
 #define MLP_HIDDEN 16
 #endif
 
+/* StreamQ(lambda) (--algo stream-q, docs/model.md, "StreamQ"): units in
+ * each of its two hidden layers. 14 is the most with which the MCU image,
+ * StreamQ in IT2FNN-Q's storage, keeps its static RAM within 4 KiB. */
+#ifndef IT2_STREAMQ_HIDDEN
+#define IT2_STREAMQ_HIDDEN 14
+#endif
+
 /* Type reducer of the IT2FNN's layer 4 (enum km_algo of km/km.h):
  * KM_ALGO_KM, KM_ALGO_EKM or KM_ALGO_EIASC; all give the same interval,
  * EIASC fastest (docs/km.md). */

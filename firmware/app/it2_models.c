@@ -5,6 +5,7 @@
 
 #include "common/it2_rng.h"
 #include "it2_err.h"
+#include "net/it2_streamq.h"
 #include "net/it2fnn.h"
 #include "params/it2_blob.h"
 #if IT2_WITH_BASELINES
@@ -12,10 +13,16 @@
 #include "net/mlp.h"
 #endif
 
-static struct it2fnn it2fnn_store;
+/* IT2FNN-Q's or StreamQ's: one run has one, and the MCU image, which
+ * carries both, has RAM for one. */
+static union {
+    struct it2fnn it2fnn;
+    struct it2_streamq streamq;
+} it2_store;
 /* C99 static assertion: a negative array size fails the build. */
 #define IT2_FITS_BLOB(t) typedef char t##_fits_blob[IT2_BLOB_SIZE(sizeof(struct t)) <= IT2_MODELS_MAX_BLOB ? 1 : -1]
 IT2_FITS_BLOB(it2fnn_params);
+IT2_FITS_BLOB(it2_streamq_params);
 
 #if IT2_WITH_BASELINES
 IT2_FITS_BLOB(fnn_params);
@@ -25,7 +32,7 @@ static struct mlp mlp_store;
 #endif
 
 static const char *const it2_algo_names[IT2_ALGO_COUNT + 1] = {
-    NULL, "it2fnn-q", "fnn-q", "bp-q", "fnn-q81",
+    NULL, "it2fnn-q", "fnn-q", "bp-q", "fnn-q81", "stream-q",
 };
 
 const char *it2_algo_name(enum it2_algo algo)
@@ -49,8 +56,13 @@ int it2_models_create(enum it2_algo algo, uint32_t seed, struct it2_model *model
     struct it2_rng rng;
     it2_rng_seed(&rng, seed);
     if (algo == IT2_ALGO_IT2FNN_Q) {
-        it2fnn_init(&it2fnn_store, &rng);
-        it2fnn_model(&it2fnn_store, model);
+        it2fnn_init(&it2_store.it2fnn, &rng);
+        it2fnn_model(&it2_store.it2fnn, model);
+        return IT2_OK;
+    }
+    if (algo == IT2_ALGO_STREAM_Q) {
+        it2_streamq_init(&it2_store.streamq, &rng);
+        it2_streamq_model(&it2_store.streamq, model);
         return IT2_OK;
     }
 #if IT2_WITH_BASELINES

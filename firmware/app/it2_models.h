@@ -1,5 +1,6 @@
 /* The networks the agent can run, by name, in static storage (one of each
- * kind). Builds with IT2_WITH_BASELINES == 0 carry IT2FNN-Q alone. */
+ * kind, but IT2FNN-Q and StreamQ share theirs). Builds with
+ * IT2_WITH_BASELINES == 0 carry IT2FNN-Q and StreamQ alone. */
 #ifndef IT2_MODELS_H
 #define IT2_MODELS_H
 
@@ -12,9 +13,9 @@
  * IT2_E_INVAL for an algorithm this build lacks. */
 int it2_models_create(enum it2_algo algo, uint32_t seed, struct it2_model *model);
 
-/* The command-line name of algo ("it2fnn-q", "fnn-q", "bp-q", "fnn-q81"),
- * or NULL for no algorithm; the same names whether or not this build
- * carries it. */
+/* The command-line name of algo ("it2fnn-q", "fnn-q", "bp-q", "fnn-q81",
+ * "stream-q"), or NULL for no algorithm; the same names whether or not
+ * this build carries it. */
 const char *it2_algo_name(enum it2_algo algo);
 
 /* The algorithm called name, or 0 for none (this build may still lack it:

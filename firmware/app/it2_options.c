@@ -16,7 +16,7 @@
 /* The order is the wire order of the MCU's CONFIG message: append new
  * options at the end of their group and bump MCU_PROTO_VERSION. */
 const struct it2_option it2_options[] = {
-    { "algo", "algo", IT2_OPT_HELP("network: it2fnn-q, fnn-q, fnn-q81 or bp-q (it2fnn-q)"),
+    { "algo", "algo", IT2_OPT_HELP("network: it2fnn-q, fnn-q, fnn-q81, bp-q or stream-q (it2fnn-q)"),
       IT2_OPT_AT(algo), IT2_OPT_ALGO, 0, 0.0f, 0.0f },
     { "seed", "seed", IT2_OPT_HELP("initial weights and exploration (1)"),
       IT2_OPT_AT(seed), IT2_OPT_U32, 0, 0.0f, 4294967295.0f },

@@ -11,7 +11,7 @@
 #define CLI_COMMANDS(X)                                                     \
     X(km, "[--algo km|ekm|eiasc]",                                          \
       "interval centroid y_l y_r of each case read from standard input") \
-    X(run, "[--lcm URL] [--algo it2fnn-q|fnn-q|fnn-q81|bp-q] [--seed N] ...", \
+    X(run, "[--lcm URL] [--algo it2fnn-q|fnn-q|fnn-q81|bp-q|stream-q] [--seed N] ...", \
       "the controller: the firmware's control loop over LCM")              \
     X(config, "[--wire] [run options]",                                     \
       "the resolved settings of a run with these options, as JSON")

@@ -9,6 +9,7 @@
 #include "it2_config.h"
 #include "km/km.h"
 #include "net/it2_rates.h"
+#include "net/it2_streamq.h"
 #include "net/mlp.h"
 #include "it2nav_version.h"
 
@@ -96,7 +97,7 @@ void run_opts_list(FILE *to)
 static int option_error(const char *command, const struct it2_option *opt, const char *value)
 {
     if (opt->type == IT2_OPT_ALGO) {
-        fprintf(stderr, "error: it2nav %s: --%s: unknown algorithm '%s' (it2fnn-q, fnn-q, fnn-q81, bp-q)\n",
+        fprintf(stderr, "error: it2nav %s: --%s: unknown algorithm '%s' (it2fnn-q, fnn-q, fnn-q81, bp-q, stream-q)\n",
                 command, opt->name, value);
     } else if (opt->type == IT2_OPT_U32 || opt->type == IT2_OPT_U16) {
         fprintf(stderr, "error: it2nav %s: --%s: '%s' is not an integer in [%.0f, %.0f]\n",
@@ -277,6 +278,10 @@ static void put_constants(FILE *to, enum it2_algo algo)
     put_key(to, &first, "fnn.rules"), fprintf(to, "%d", q81 ? FNN_Q81_RULES : FNN_RULES);
     put_key(to, &first, "mlp.hidden"), fprintf(to, "%d", MLP_HIDDEN);
     put_key(to, &first, "mlp.rate"), put_f32(to, MLP_ETA);
+    put_key(to, &first, "streamq.hidden"), fprintf(to, "%d", IT2_STREAMQ_HIDDEN);
+    put_key(to, &first, "streamq.alpha"), put_f32(to, IT2_STREAMQ_ALPHA);
+    put_key(to, &first, "streamq.kappa"), put_f32(to, IT2_STREAMQ_KAPPA);
+    put_key(to, &first, "streamq.lambda"), put_f32(to, IT2_STREAMQ_LAMBDA);
     put_key(to, &first, "km.max_iter"), fprintf(to, "%d", KM_MAX_ITER);
     fputc('}', to);
 }
