@@ -66,10 +66,12 @@
 #endif
 
 /* StreamQ(lambda) (--algo stream-q, docs/model.md, "StreamQ"): units in
- * each of its two hidden layers. 14 is the most with which the MCU image,
- * StreamQ in IT2FNN-Q's storage, keeps its static RAM within 4 KiB. */
+ * each of its two hidden layers. 13 is the most for which StreamQ (its
+ * weights, traces and update's working memory) fits in the static storage
+ * of IT2FNN-Q, which it shares, so that the MCU image carries both
+ * within its 4 KiB of static RAM. */
 #ifndef IT2_STREAMQ_HIDDEN
-#define IT2_STREAMQ_HIDDEN 14
+#define IT2_STREAMQ_HIDDEN 13
 #endif
 
 /* Type reducer of the IT2FNN's layer 4 (enum km_algo of km/km.h):

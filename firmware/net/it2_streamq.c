@@ -7,20 +7,13 @@
 
 #define SQ_H IT2_STREAMQ_HIDDEN
 
-/* What one forward pass leaves for the step: the normalised inputs, each
- * hidden layer's output after the leaky ReLU and its LayerNorm scale.
- * The LayerNorm outputs themselves are read back from the ReLU's (see
- * unleak), so that a pass keeps one vector per layer on the stack. */
-struct it2_streamq_pass {
-    float xn[IT2_N_IN];
-    float a1[SQ_H];
-    float a2[SQ_H];
-    float s1, s2;
-};
-
+/* The layer loops are kept out of line: each runs for three layers, and
+ * three inlined copies would take the MCU image past its flash budget. */
 #if defined(__GNUC__)
+#define IT2_STREAMQ_NOINLINE __attribute__((noinline))
 #define sq_abs(x) __builtin_fabsf(x)
 #else
+#define IT2_STREAMQ_NOINLINE
 static float sq_abs(float x)
 {
     return x < 0.0f ? -x : x;
@@ -70,7 +63,8 @@ static void sparse_fill(float *w, unsigned nout, unsigned nin, struct it2_rng *r
     }
 }
 
-static void derive_input_scale(const float *m2, float count, float inv_std[IT2_N_IN])
+static IT2_STREAMQ_NOINLINE void derive_input_scale(const float *m2, float count,
+                                                    float inv_std[IT2_N_IN])
 {
     for (unsigned i = 0; i < IT2_N_IN; i++) {
         float var = it2_streamq_variance(count, m2[i]);
@@ -88,7 +82,7 @@ void it2_streamq_init(struct it2_streamq *net, struct it2_rng *rng)
     net->alpha = IT2_STREAMQ_ALPHA;
 }
 
-void it2_streamq_welford(float count, float *mean, float *m2, float v)
+IT2_STREAMQ_NOINLINE void it2_streamq_welford(float count, float *mean, float *m2, float v)
 {
     float before = *mean;
     *mean = before + (v - before) / count;
@@ -117,7 +111,7 @@ float it2_streamq_layer_norm(const float *u, float *y, unsigned n)
 }
 
 /* out = w in + b for the nout x nin matrix w. */
-static void dense(const float *w, const float *b, const float *in, float *out,
+static IT2_STREAMQ_NOINLINE void dense(const float *w, const float *b, const float *in, float *out,
                   unsigned nout, unsigned nin)
 {
     for (unsigned j = 0; j < nout; j++) {
@@ -129,18 +123,26 @@ static void dense(const float *w, const float *b, const float *in, float *out,
     }
 }
 
+/* a = leak(LN(w in + b)) of a hidden layer with nin inputs; returns LN's
+ * scale. */
+static IT2_STREAMQ_NOINLINE float hidden(const float *w, const float *b, const float *in,
+                                         float a[SQ_H], unsigned nin)
+{
+    float s;
+
+    dense(w, b, in, a, SQ_H, nin);
+    s = it2_streamq_layer_norm(a, a, SQ_H);
+    for (unsigned j = 0; j < SQ_H; j++)
+        a[j] = leak(a[j]);
+    return s;
+}
+
 /* The hidden layers and outputs from ps->xn. */
 static void pass_from(const struct it2_streamq_layers *w, struct it2_streamq_pass *ps,
                       float q[IT2_N_OUT])
 {
-    dense(&w->w1[0][0], w->b1, ps->xn, ps->a1, SQ_H, IT2_N_IN);
-    ps->s1 = it2_streamq_layer_norm(ps->a1, ps->a1, SQ_H);
-    for (unsigned j = 0; j < SQ_H; j++)
-        ps->a1[j] = leak(ps->a1[j]);
-    dense(&w->w2[0][0], w->b2, ps->a1, ps->a2, SQ_H, SQ_H);
-    ps->s2 = it2_streamq_layer_norm(ps->a2, ps->a2, SQ_H);
-    for (unsigned j = 0; j < SQ_H; j++)
-        ps->a2[j] = leak(ps->a2[j]);
+    ps->s1 = hidden(&w->w1[0][0], w->b1, ps->xn, ps->a1, IT2_N_IN);
+    ps->s2 = hidden(&w->w2[0][0], w->b2, ps->a1, ps->a2, SQ_H);
     dense(&w->w3[0][0], w->b3, ps->a2, q, IT2_N_OUT, SQ_H);
 }
 
@@ -211,8 +213,9 @@ static void backward(const struct it2_streamq_layers *w, const struct it2_stream
  * trace passes make it entry by entry and never hold it. */
 
 /* Sum of |decay z + g| over one layer's weights and biases. */
-static float trace_norm(const float *z, const float *zb, const float *d, const float *in,
-                        unsigned nout, unsigned nin, float decay)
+static IT2_STREAMQ_NOINLINE float trace_norm(const float *z, const float *zb, const float *d,
+                                              const float *in, unsigned nout, unsigned nin,
+                                              float decay)
 {
     float sum = 0.0f;
 
@@ -226,8 +229,9 @@ static float trace_norm(const float *z, const float *zb, const float *d, const f
 }
 
 /* z = decay z + g, w += step z over one layer. */
-static void trace_step(float *w, float *b, float *z, float *zb, const float *d,
-                       const float *in, unsigned nout, unsigned nin, float decay, float step)
+static IT2_STREAMQ_NOINLINE void trace_step(float *w, float *b, float *z, float *zb,
+                                             const float *d, const float *in, unsigned nout,
+                                             unsigned nin, float decay, float step)
 {
     for (unsigned j = 0; j < nout; j++) {
         float *wr = w + (size_t)j * nin, *zr = z + (size_t)j * nin;
@@ -242,7 +246,7 @@ static void trace_step(float *w, float *b, float *z, float *zb, const float *d,
 
 /* The traces of the step that follows, cut where they would carry credit
  * past an action the greedy policy did not take or past the episode. */
-static void cut(struct it2_streamq *net, const struct it2_transition *t)
+static IT2_STREAMQ_NOINLINE void cut(struct it2_streamq *net, const struct it2_transition *t)
 {
     if (t->explored || t->end)
         memset(&net->z, 0, sizeof net->z);
@@ -257,15 +261,37 @@ static int refuse(struct it2_streamq *net, const struct it2_transition *t)
     return IT2_E_RANGE;
 }
 
+/* The input statistics with x folded in (Welford), into the normalised
+ * inputs xn; with commit, into the statistics too. The same operations
+ * both times, so the step sees the statistics it leaves. */
+static void fold_inputs(struct it2_streamq *net, const float x[IT2_N_IN], float xn[IT2_N_IN],
+                        int commit)
+{
+    const float count = net->p.x_count + 1.0f;
+
+    for (unsigned i = 0; i < IT2_N_IN; i++) {
+        float mean = net->p.x_mean[i], m2 = net->p.x_m2[i];
+        it2_streamq_welford(count, &mean, &m2, x[i]);
+        xn[i] = (x[i] - mean) / it2_sqrtf(it2_streamq_variance(count, m2) + IT2_STREAMQ_NORM_EPS);
+        if (commit) {
+            net->p.x_mean[i] = mean;
+            net->p.x_m2[i] = m2;
+        }
+    }
+    if (commit) {
+        net->p.x_count = count;
+        derive_input_scale(net->p.x_m2, count, net->x_inv_std);
+    }
+}
+
 int it2_streamq_update(struct it2_streamq *net, const struct it2_transition *t,
                        float *td_error)
 {
     struct it2_streamq_layers *w = &net->p.w, *z = &net->z;
-    struct it2_streamq_pass ps;
-    float mean[IT2_N_IN], m2[IT2_N_IN], inv_std[IT2_N_IN];
-    float q[IT2_N_OUT], d1[SQ_H], d2[SQ_H], d3[IT2_N_OUT] = { 0.0f };
+    struct it2_streamq_pass *ps = &net->work.ps;
+    float *d1 = net->work.d1, *d2 = net->work.d2, *d3 = net->work.d3;
     const float decay = t->gamma * IT2_STREAMQ_LAMBDA;
-    const float x_count = net->p.x_count + 1.0f, g_count = net->p.g_count + 1.0f;
+    const float g_count = net->p.g_count + 1.0f;
     float ret, g_mean = net->p.g_mean, g_m2 = net->p.g_m2, delta, norm, bound, step;
 
     *td_error = 0.0f;
@@ -274,28 +300,25 @@ int it2_streamq_update(struct it2_streamq *net, const struct it2_transition *t,
     if (!finite_input(t->x))
         return refuse(net, t);
     /* The statistics with this sample in (the reference normalises after
-     * folding), kept aside until the step is taken. */
-    memcpy(mean, net->p.x_mean, sizeof mean);
-    memcpy(m2, net->p.x_m2, sizeof m2);
-    for (unsigned i = 0; i < IT2_N_IN; i++)
-        it2_streamq_welford(x_count, &mean[i], &m2[i], t->x[i]);
-    derive_input_scale(m2, x_count, inv_std);
+     * folding), committed once the step is taken. */
+    fold_inputs(net, t->x, ps->xn, 0);
     ret = t->gamma * net->ret + t->reward;
     it2_streamq_welford(g_count, &g_mean, &g_m2, ret);
 
-    normalise(t->x, mean, inv_std, ps.xn);
-    pass_from(w, &ps, q);
+    /* d3 holds Q until delta is known, then dQ_a/du of the outputs. */
+    pass_from(w, ps, d3);
     delta = t->reward / it2_sqrtf(it2_streamq_variance(g_count, g_m2) + IT2_STREAMQ_NORM_EPS) +
-            t->gamma * t->next - q[t->a];
+            t->gamma * t->next - d3[t->a];
     if (!it2_isfinite(delta))
         return refuse(net, t);
     *td_error = delta;
 
-    backward(w, &ps, t->a, d2, d1);
-    d3[t->a] = 1.0f;
-    norm = trace_norm(&z->w1[0][0], z->b1, d1, ps.xn, SQ_H, IT2_N_IN, decay) +
-           trace_norm(&z->w2[0][0], z->b2, d2, ps.a1, SQ_H, SQ_H, decay) +
-           trace_norm(&z->w3[0][0], z->b3, d3, ps.a2, IT2_N_OUT, SQ_H, decay);
+    backward(w, ps, t->a, d2, d1);
+    for (unsigned k = 0; k < IT2_N_OUT; k++)
+        d3[k] = k == t->a ? 1.0f : 0.0f;
+    norm = trace_norm(&z->w1[0][0], z->b1, d1, ps->xn, SQ_H, IT2_N_IN, decay) +
+           trace_norm(&z->w2[0][0], z->b2, d2, ps->a1, SQ_H, SQ_H, decay) +
+           trace_norm(&z->w3[0][0], z->b3, d3, ps->a2, IT2_N_OUT, SQ_H, decay);
     if (!it2_isfinite(norm))
         return refuse(net, t);
 
@@ -304,14 +327,11 @@ int it2_streamq_update(struct it2_streamq *net, const struct it2_transition *t,
      * delta and ||z||_1 leave every finite weight finite. */
     bound = net->alpha * IT2_STREAMQ_KAPPA * (sq_abs(delta) > 1.0f ? sq_abs(delta) : 1.0f) * norm;
     step = (bound > 1.0f ? net->alpha / bound : net->alpha) * delta;
-    trace_step(&w->w1[0][0], w->b1, &z->w1[0][0], z->b1, d1, ps.xn, SQ_H, IT2_N_IN, decay, step);
-    trace_step(&w->w2[0][0], w->b2, &z->w2[0][0], z->b2, d2, ps.a1, SQ_H, SQ_H, decay, step);
-    trace_step(&w->w3[0][0], w->b3, &z->w3[0][0], z->b3, d3, ps.a2, IT2_N_OUT, SQ_H, decay, step);
+    trace_step(&w->w1[0][0], w->b1, &z->w1[0][0], z->b1, d1, ps->xn, SQ_H, IT2_N_IN, decay, step);
+    trace_step(&w->w2[0][0], w->b2, &z->w2[0][0], z->b2, d2, ps->a1, SQ_H, SQ_H, decay, step);
+    trace_step(&w->w3[0][0], w->b3, &z->w3[0][0], z->b3, d3, ps->a2, IT2_N_OUT, SQ_H, decay, step);
 
-    net->p.x_count = x_count;
-    memcpy(net->p.x_mean, mean, sizeof mean);
-    memcpy(net->p.x_m2, m2, sizeof m2);
-    memcpy(net->x_inv_std, inv_std, sizeof inv_std);
+    fold_inputs(net, t->x, ps->xn, 1);
     net->p.g_count = g_count;
     net->p.g_mean = g_mean;
     net->p.g_m2 = g_m2;

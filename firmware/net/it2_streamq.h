@@ -60,9 +60,31 @@ struct it2_streamq_params {
     float g_m2;
 };
 
+/* What one forward pass leaves for the step: the normalised inputs, each
+ * hidden layer's output after the leaky ReLU and its LayerNorm scale
+ * (the LayerNorm outputs are read back from the ReLU's, so a pass keeps
+ * one vector per layer). */
+struct it2_streamq_pass {
+    float xn[IT2_N_IN];
+    float a1[IT2_STREAMQ_HIDDEN];
+    float a2[IT2_STREAMQ_HIDDEN];
+    float s1, s2;
+};
+
+/* The working memory of one update: its pass, then dQ(s, a)/du of the
+ * pre-activations u of each layer. */
+struct it2_streamq_work {
+    struct it2_streamq_pass ps;
+    float d1[IT2_STREAMQ_HIDDEN];
+    float d2[IT2_STREAMQ_HIDDEN];
+    float d3[IT2_N_OUT];
+};
+
 struct it2_streamq {
     struct it2_streamq_params p;
     struct it2_streamq_layers z;  /* eligibility traces of dQ(s, a)/dw */
+    struct it2_streamq_work work; /* an update's, here rather than on the
+                                     stack: the MCU's control step has 1 KiB */
     float x_inv_std[IT2_N_IN];    /* 1 / sqrt(var + eps) of p's input
                                      statistics, derived */
     float ret;                    /* discounted return of the episode so far */
