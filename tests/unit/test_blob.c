@@ -114,6 +114,40 @@ static void test_fnn_q81_parameters_round_trip_and_fnn_q_refuses_them(void **sta
                      IT2_E_VERSION);
 }
 
+/* StreamQ's parameters, trained (weights and its input and return
+ * statistics), through a blob of its kind into a network of another seed:
+ * it gives the same Q as the one they came from; IT2FNN-Q, which shares
+ * its storage, does not take the blob. */
+static void test_stream_q_parameters_round_trip_to_the_same_q(void **state)
+{
+    static uint8_t blob[IT2_BLOB_SIZE(IT2_MODELS_MAX_BLOB)];
+    static uint8_t saved[IT2_MODELS_MAX_BLOB];
+    const float x[IT2_N_IN] = {0.3f, 0.7f, 0.2f, -0.4f};
+    float q0[IT2_N_OUT], q1[IT2_N_OUT], e;
+    struct it2_model m;
+    assert_int_equal(it2_models_create(IT2_ALGO_STREAM_Q, 5u, &m), IT2_OK);
+    assert_int_equal(m.algo, IT2_ALGO_STREAM_Q);
+    for (int i = 0; i < 20; i++) {
+        const float xi[IT2_N_IN] = {0.05f * (float)i, 0.5f, 0.9f - 0.02f * (float)i, 0.1f};
+        const struct it2_transition t = {xi, (unsigned)i % IT2_N_OUT, 0.1f, 0.9f, 0.2f, 0, 0};
+        assert_int_equal(m.update(m.net, &t, &e), IT2_OK);
+    }
+    assert_int_equal(m.forward(m.net, x, q0), IT2_OK);
+    memcpy(saved, m.params, m.params_size);
+    int n = it2_blob_write(m.algo, m.params, m.params_size, blob, sizeof blob);
+    assert_true(n > 0);
+    assert_int_equal(it2_models_create(IT2_ALGO_STREAM_Q, 6u, &m), IT2_OK);
+    assert_int_equal(it2_blob_read(IT2_ALGO_STREAM_Q, blob, (size_t)n, m.params, m.params_size),
+                     IT2_OK);
+    m.params_written(m.net);
+    assert_memory_equal(saved, m.params, m.params_size);
+    assert_int_equal(m.forward(m.net, x, q1), IT2_OK);
+    assert_memory_equal(q0, q1, sizeof q0);
+    assert_int_equal(it2_models_create(IT2_ALGO_IT2FNN_Q, 5u, &m), IT2_OK);
+    assert_int_equal(it2_blob_read(IT2_ALGO_IT2FNN_Q, blob, (size_t)n, m.params, m.params_size),
+                     IT2_E_VERSION);
+}
+
 /* ---- streamed through the HAL ---- */
 
 static int reset_fake(void **state)
@@ -241,6 +275,7 @@ int main(void)
         cmocka_unit_test(test_blob_of_another_model_kind_is_refused),
         cmocka_unit_test(test_blob_of_another_payload_size_is_refused),
         cmocka_unit_test(test_fnn_q81_parameters_round_trip_and_fnn_q_refuses_them),
+        cmocka_unit_test(test_stream_q_parameters_round_trip_to_the_same_q),
         cmocka_unit_test_setup(test_streamed_save_stores_the_bytes_of_the_whole_blob_writer, reset_fake),
         cmocka_unit_test_setup(test_streamed_save_refuses_scratch_smaller_than_a_header, reset_fake),
         cmocka_unit_test_setup(test_streamed_load_round_trips_through_any_scratch_size, reset_fake),

@@ -151,6 +151,7 @@ static void test_each_algorithm_name_runs_its_network(void **state)
     static const struct { const char *name; enum it2_algo algo; } algos[] = {
         { "it2fnn-q", IT2_ALGO_IT2FNN_Q }, { "fnn-q", IT2_ALGO_FNN_Q },
         { "bp-q", IT2_ALGO_BP_Q }, { "fnn-q81", IT2_ALGO_FNN_Q81 },
+        { "stream-q", IT2_ALGO_STREAM_Q },
     };
     assert_int_equal(sizeof algos / sizeof algos[0], IT2_ALGO_COUNT);
     for (size_t i = 0; i < IT2_ALGO_COUNT; i++) {
