@@ -5,7 +5,8 @@
  * under QEMU -icount shift=0 the clock counts executed instructions (one
  * per nanosecond of virtual time); a calibration loop checks that.
  * Also times one forward pass and one learning step alone, and reads the
- * stack high-water mark. Prints "bench: key value" lines. */
+ * stack high-water mark. All of it for IT2FNN-Q, then for StreamQ (keys
+ * prefixed sq_). Prints "bench: key value" lines. */
 #include <string.h>
 
 #include "app/it2_app.h"
@@ -146,13 +147,13 @@ int hal_command_write(const struct hal_command *cmd)
 
 static struct it2_app app;
 
-static __attribute__((noinline)) void setup(void)
+static __attribute__((noinline)) void setup(enum it2_algo algo)
 {
     struct it2_model model;
     struct it2_agent agent;
     struct it2_agent_cfg acfg;
     struct it2_app_cfg cfg;
-    it2_models_create(IT2_ALGO_IT2FNN_Q, 1u, &model);
+    it2_models_create(algo, 1u, &model);
     it2_agent_cfg_default(&acfg);
     it2_agent_init(&agent, &model, &acfg, 1u);
     it2_app_cfg_default(&cfg);
@@ -165,9 +166,14 @@ static __attribute__((noinline)) void spin(uint32_t n)
     __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n)::"cc");
 }
 
+/* Keys of the network the bench runs: "" for IT2FNN-Q's, "sq_" for
+ * StreamQ's. */
+static const char *prefix = "";
+
 static void put_kv(const char *key, uint64_t v)
 {
     harness_put("bench: ");
+    harness_put(prefix);
     harness_put(key);
     harness_put(" ");
     harness_put_u32((uint32_t)v);
@@ -177,6 +183,7 @@ static void put_kv(const char *key, uint64_t v)
 static void put_timing(const char *what, const struct timing *t)
 {
     harness_put("bench: ");
+    harness_put(prefix);
     harness_put(what);
     harness_put(" steps ");
     harness_put_u32(t->n);
@@ -214,6 +221,26 @@ static __attribute__((noinline)) void time_model_calls(void)
     put_timing("update", &upd);
 }
 
+/* The control loop over the same frames, then the model calls alone, of
+ * network algo. */
+static int bench_network(enum it2_algo algo)
+{
+    static const struct timing none = { 0, 0, 0, 0 };
+    next_seq = 0;
+    it2_rng_seed(&frame_rng, 99u);
+    train = none;
+    eval = none;
+    setup(algo);
+    int err = it2_app_run(&app);
+    put_kv("run_result", (uint32_t)err);
+    put_timing("train", &train);
+    put_timing("eval", &eval);
+    put_kv("updates", app.agent.updates);
+    put_kv("refused", app.agent.refused);
+    time_model_calls();
+    return err;
+}
+
 int main(void)
 {
     hal_init();
@@ -226,15 +253,11 @@ int main(void)
     put_kv("calibration_instructions", 2000000u);
     put_kv("calibration_ticks", t1 - t0);
     put_kv("clock_read_ticks", tr1 - tr0);
-    setup();
-    int err = it2_app_run(&app);
-    put_kv("run_result", (uint32_t)err);
-    put_timing("train", &train);
-    put_timing("eval", &eval);
-    put_kv("updates", app.agent.updates);
-    put_kv("refused", app.agent.refused);
+    int err = bench_network(IT2_ALGO_IT2FNN_Q);
+    prefix = "sq_";
+    err |= bench_network(IT2_ALGO_STREAM_Q);
+    prefix = "";
     put_kv("stack_used", mcu_stack_used());
     put_kv("stack_reserved", mcu_stack_size());
-    time_model_calls();
     semihost_exit(err == IT2_OK ? 0 : 1);
 }
