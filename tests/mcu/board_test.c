@@ -78,17 +78,22 @@ static struct it2_app app;
 static uint8_t blob[IT2_BLOB_SIZE(sizeof(struct it2fnn_params))];
 static struct it2fnn_params saved;
 
-static void make_app(uint32_t seed)
+static void make_app_of(enum it2_algo algo, uint32_t seed)
 {
     struct it2_model model;
     struct it2_agent agent;
     struct it2_agent_cfg acfg;
     struct it2_app_cfg cfg;
-    it2_models_create(IT2_ALGO_IT2FNN_Q, seed, &model);
+    it2_models_create(algo, seed, &model);
     it2_agent_cfg_default(&acfg);
     it2_agent_init(&agent, &model, &acfg, seed);
     it2_app_cfg_default(&cfg);
     it2_app_init(&app, &agent, &cfg);
+}
+
+static void make_app(uint32_t seed)
+{
+    make_app_of(IT2_ALGO_IT2FNN_Q, seed);
 }
 
 static void test_parameters_saved_to_flash_load_back_bit_for_bit(void)
@@ -103,6 +108,24 @@ static void test_parameters_saved_to_flash_load_back_bit_for_bit(void)
     int err = it2_app_load(&app, blob, sizeof blob);
     HARNESS_CHECK(err == IT2_OK, err, 0);
     HARNESS_CHECK(memcmp(&saved, app.agent.model.params, sizeof saved) == 0, 0, 0);
+}
+
+/* The image carries StreamQ too, in IT2FNN-Q's storage: its parameters
+ * (smaller than IT2FNN-Q's) take the same way through the flash. */
+static void test_stream_q_parameters_saved_to_flash_load_back_bit_for_bit(void)
+{
+    board_flash_erase(0);
+    board_flash_erase(1);
+    make_app_of(IT2_ALGO_STREAM_Q, 3u);
+    unsigned n = app.agent.model.params_size;
+    HARNESS_CHECK(n <= sizeof saved, n, sizeof saved);
+    memcpy(&saved, app.agent.model.params, n);
+    HARNESS_CHECK(it2_app_save(&app, blob, sizeof blob) == IT2_OK, 0, 0);
+    make_app_of(IT2_ALGO_STREAM_Q, 4u);
+    HARNESS_CHECK(memcmp(&saved, app.agent.model.params, n) != 0, 0, 0);
+    int err = it2_app_load(&app, blob, sizeof blob);
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(memcmp(&saved, app.agent.model.params, n) == 0, 0, 0);
 }
 
 static void test_a_damaged_newest_copy_loads_the_one_before(void)
@@ -236,9 +259,9 @@ static void test_ethernet_packets_come_out_as_uart_bytes_in_order(void)
     eth_mac_write(ETH_MAC_MII_ACC, (1u << 11) | (0u << 6) | 2u | 1u);
 }
 
-/* The image carries IT2FNN-Q alone: the setup of a run of any baseline
- * (the CONFIG mcu_app refuses, to wait for another) fails as for a network
- * this build lacks, each with the same error. */
+/* The image carries IT2FNN-Q and StreamQ alone: the setup of a run of any
+ * baseline (the CONFIG mcu_app refuses, to wait for another) fails as for
+ * a network this build lacks, each with the same error; those two run. */
 static void test_a_run_of_a_baseline_is_refused_as_not_carried(void)
 {
     static const enum it2_algo lacked[] = { IT2_ALGO_FNN_Q, IT2_ALGO_BP_Q, IT2_ALGO_FNN_Q81 };
@@ -251,6 +274,9 @@ static void test_a_run_of_a_baseline_is_refused_as_not_carried(void)
     }
     it2_run_cfg_default(&cfg);
     HARNESS_CHECK(it2_app_setup(&app, &cfg) == IT2_OK, 0, 0);
+    cfg.algo = (uint8_t)IT2_ALGO_STREAM_Q;
+    HARNESS_CHECK(it2_app_setup(&app, &cfg) == IT2_OK, 0, 0);
+    HARNESS_CHECK(app.agent.model.algo == IT2_ALGO_STREAM_Q, app.agent.model.algo, 0);
 }
 
 static const struct board_case cases[] = {
@@ -262,6 +288,8 @@ static const struct board_case cases[] = {
     { "flash_refuses_a_write_past_the_slot", test_flash_refuses_a_write_past_the_slot },
     { "parameters_saved_to_flash_load_back_bit_for_bit",
       test_parameters_saved_to_flash_load_back_bit_for_bit },
+    { "stream_q_parameters_saved_to_flash_load_back_bit_for_bit",
+      test_stream_q_parameters_saved_to_flash_load_back_bit_for_bit },
     { "a_damaged_newest_copy_loads_the_one_before",
       test_a_damaged_newest_copy_loads_the_one_before },
     { "clock_runs_forward_at_its_rate_across_many_ticks",
