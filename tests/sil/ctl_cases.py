@@ -357,8 +357,26 @@ def test_fnn_q81_trains_and_records_its_81_rules_and_blob_kind():
 
 
 @case
+def test_stream_q_trains_and_records_its_constants_and_blob_kind():
+    with tempfile.TemporaryDirectory() as tmp:
+        p = experiment(tmp, algo="stream-q")
+        assert p.returncode == 0, p.stderr
+        r = json.load(open(os.path.join(tmp, "result.json")))
+        assert r["algo"] == "stream-q" and r["complete"] is True
+        assert [e["index"] for e in r["episodes"]] == [0, 1, 2]
+        ctl = r["config"]["controller"]
+        assert ctl["algo"] == "stream-q"
+        assert ctl["constants"]["streamq.hidden"] == 13, ctl["constants"]
+        assert ctl["constants"]["streamq.lambda"] == 0.8, ctl["constants"]
+        with open(os.path.join(tmp, "params.bin"), "rb") as f:
+            blob = f.read()
+        # the blob's kind (uint16 at offset 6) is stream-q's algo id, 5
+        assert blob[:4] == b"IT2P" and int.from_bytes(blob[6:8], "little") == 5
+
+
+@case
 def test_same_seed_same_result_bytes_for_every_algorithm():
-    for algo in ("it2fnn-q", "fnn-q", "fnn-q81", "bp-q"):
+    for algo in ("it2fnn-q", "fnn-q", "fnn-q81", "bp-q", "stream-q"):
         with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
             assert experiment(a, 7, algo).returncode == 0
             assert experiment(b, 7, algo).returncode == 0

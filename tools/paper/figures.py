@@ -29,9 +29,10 @@ from matplotlib.patches import Polygon as PolygonPatch  # noqa: E402
 
 from . import geometry, stats, sweep  # noqa: E402
 
-LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q": "FNN-Q", "fnn-q81": "FNN-Q81", "bp-q": "BP-Q"}
+LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q": "FNN-Q", "fnn-q81": "FNN-Q81", "bp-q": "BP-Q",
+         "stream-q": "StreamQ"}
 COLOR = {"it2fnn-q": "tab:blue", "fnn-q": "tab:orange", "fnn-q81": "tab:purple",
-         "bp-q": "tab:green"}
+         "bp-q": "tab:green", "stream-q": "tab:brown"}
 OUTCOME_COLOR = {"goal": "tab:blue", "collision": "tab:red", "timeout": "0.55"}
 PNG_META = {"Software": None}   # no version string: same data, same bytes
 

@@ -56,7 +56,7 @@ from . import geometry, planner, stats
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXPERIMENT = os.environ.get("IT2_EXPERIMENT", os.path.join(ROOT, "tools", "experiment"))
-ALGO_ORDER = ("it2fnn-q", "fnn-q", "fnn-q81", "bp-q")
+ALGO_ORDER = ("it2fnn-q", "fnn-q", "fnn-q81", "bp-q", "stream-q")
 PATH_RATIO_TARGET = 1.2
 RUN_TIMEOUT_S = 3600
 CONFIG_ID_RE = re.compile(r"[0-9a-f]{12}")

@@ -35,9 +35,11 @@ KINDS = (("noise", "range noise", "--noise"),
          ("dropout", "beam dropout", "--dropout"))
 KIND_KEYS = tuple(k for k, _, _ in KINDS)
 KIND_LABEL = {k: label for k, label, _ in KINDS}
-ALGO_ORDER = ("it2fnn-q", "fnn-q81", "fnn-q", "bp-q")
-LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q81": "FNN-Q81", "fnn-q": "FNN-Q", "bp-q": "BP-Q"}
-COLOR = {"it2fnn-q": "tab:blue", "fnn-q81": "tab:purple", "fnn-q": "tab:orange", "bp-q": "tab:green"}
+ALGO_ORDER = ("it2fnn-q", "fnn-q81", "fnn-q", "bp-q", "stream-q")
+LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q81": "FNN-Q81", "fnn-q": "FNN-Q", "bp-q": "BP-Q",
+         "stream-q": "StreamQ"}
+COLOR = {"it2fnn-q": "tab:blue", "fnn-q81": "tab:purple", "fnn-q": "tab:orange", "bp-q": "tab:green",
+         "stream-q": "tab:brown"}
 METRICS = ("success", "collisions", "reward", "steps")
 ALPHA = 0.05
 
