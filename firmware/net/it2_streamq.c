@@ -262,8 +262,9 @@ static int refuse(struct it2_streamq *net, const struct it2_transition *t)
 }
 
 /* The input statistics with x folded in (Welford), into the normalised
- * inputs xn; with commit, into the statistics too. The same operations
- * both times, so the step sees the statistics it leaves. */
+ * inputs xn; with commit, into the statistics and the input scale too.
+ * The same operations both times, and forward's, so the step sees the
+ * statistics it leaves bit for bit. */
 static void fold_inputs(struct it2_streamq *net, const float x[IT2_N_IN], float xn[IT2_N_IN],
                         int commit)
 {
@@ -272,16 +273,16 @@ static void fold_inputs(struct it2_streamq *net, const float x[IT2_N_IN], float 
     for (unsigned i = 0; i < IT2_N_IN; i++) {
         float mean = net->p.x_mean[i], m2 = net->p.x_m2[i];
         it2_streamq_welford(count, &mean, &m2, x[i]);
-        xn[i] = (x[i] - mean) / it2_sqrtf(it2_streamq_variance(count, m2) + IT2_STREAMQ_NORM_EPS);
+        float inv_std = 1.0f / it2_sqrtf(it2_streamq_variance(count, m2) + IT2_STREAMQ_NORM_EPS);
+        xn[i] = (x[i] - mean) * inv_std;
         if (commit) {
             net->p.x_mean[i] = mean;
             net->p.x_m2[i] = m2;
+            net->x_inv_std[i] = inv_std;
         }
     }
-    if (commit) {
+    if (commit)
         net->p.x_count = count;
-        derive_input_scale(net->p.x_m2, count, net->x_inv_std);
-    }
 }
 
 int it2_streamq_update(struct it2_streamq *net, const struct it2_transition *t,

@@ -8,7 +8,9 @@
 #include "it2_err.h"
 
 /* Sizes that change the meaning of a payload; a blob saved under other
- * sizes must not load. */
+ * sizes must not load. IT2_STREAMQ_HIDDEN is not among them: every other
+ * width gives StreamQ's payload another length, which the blob checks
+ * too, and adding it would change the shape of every blob already saved. */
 static uint32_t it2_blob_shape(void)
 {
     const uint32_t sizes[] = { IT2_N_IN, IT2_N_OUT, IT2_SETS, IT2_RULE_BASE,
