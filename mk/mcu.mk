@@ -242,7 +242,8 @@ mcu-profile: mcu-deps ## instructions per MCU control step by function (QEMU exe
 
 # ---- processor in the loop: the firmware in QEMU against the simulator ----
 
-# MAP, SEED, EPISODES, NOISE as for `make run`, but 3 episodes unless given.
+# MAP, SEED, EPISODES, NOISE as for `make run`, but 3 episodes unless given;
+# ALGO it2fnn-q or stream-q, the networks the image carries.
 # PARAMS_IN=FILE: both runs start from that params.bin (a host run's, or
 # tools/curriculum's), uploaded to the firmware's flash; with EPISODES=0
 # the greedy run of that policy alone.
@@ -252,17 +253,18 @@ PIL_MAP      := $(if $(call mcu_given,MAP),$(MAP),maps/default.json)
 PIL_SEED     := $(if $(call mcu_given,SEED),$(SEED),1)
 PIL_EPISODES := $(if $(call mcu_given,EPISODES),$(EPISODES),3)
 PIL_NOISE    := $(if $(call mcu_given,NOISE),$(NOISE),0)
+PIL_ALGO     := $(if $(call mcu_given,ALGO),$(ALGO),it2fnn-q)
 PIL_DIR      ?= $(BUILD)/pil
 PIL_PARAMS   := $(if $(PARAMS_IN),--params-in $(abspath $(PARAMS_IN)))
 MCU_PIL = PYTHONPATH=$(abspath $(LCM_PY_DIR)) $(VENV_PY) tools/pil --python $(abspath $(VENV_PY)) \
 	--elf $(MCU_ELF) --qemu "$(BOARD_QEMU) -icount shift=0"
 
 .PHONY: pil
-pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 PARAMS_IN=); build/pil/result.json, checked against the host run
+pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 ALGO= PARAMS_IN=); build/pil/result.json, checked against the host run
 	@$(MAKE) --no-print-directory firmware host lcm-types lcm-net
-	@tools/experiment --map $(PIL_MAP) --algo it2fnn-q --episodes $(PIL_EPISODES) \
+	@tools/experiment --map $(PIL_MAP) --algo $(PIL_ALGO) --episodes $(PIL_EPISODES) \
 	  --seed $(PIL_SEED) --noise $(PIL_NOISE) $(PIL_PARAMS) --out $(PIL_DIR)/sil --quiet
-	@$(MCU_PIL) --map $(PIL_MAP) --episodes $(PIL_EPISODES) --seed $(PIL_SEED) \
+	@$(MCU_PIL) --map $(PIL_MAP) --algo $(PIL_ALGO) --episodes $(PIL_EPISODES) --seed $(PIL_SEED) \
 	  --noise $(PIL_NOISE) $(PIL_PARAMS) --out $(PIL_DIR) --compare $(PIL_DIR)/sil/result.json
 
 # The firmware image with one control step that hangs (tests/mcu/hang_hook.c

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Processor in the loop, as a test (three tests for tools/run-tests): the
+# Processor in the loop, as a test (seven tests for tools/run-tests): the
 # firmware in QEMU and the host controller, each against the simulator on
 # tests/mcu/maps/pil-room.json (seed 3, 3 training episodes and the greedy
 # one: 683 steps, a collision, then goals), give the same episodes and
@@ -26,7 +26,9 @@
 # with nothing to resume and says HELLO, the bridge uploads the file and
 # sends CONFIG again, and the greedy run follows the host's path step for
 # step (it learns nothing, so the same parameters give the same commands;
-# only the reward of the first step after the restart differs).
+# only the reward of the first step after the restart differs). And the
+# image's other network, StreamQ (--algo stream-q): its run equals the
+# host's as IT2FNN-Q's does.
 #   IT2_HANG_ELF=ELF test_pil.sh PIL-COMMAND...   (tools/pil with its --python --elf --qemu)
 set -u
 out=$(mktemp -d "${TMPDIR:-/tmp}/it2-test-pil.XXXXXX")
@@ -138,7 +140,14 @@ sys.exit(0 if b["restarts"] == 1 and b["uploads"] == 2 and m["result"] == 0 and 
 PY
 }
 
-echo "[==========] Running 6 test(s)."
+stream_q_run() { # the same room, StreamQ on both
+  tools/experiment --map "$map" --algo stream-q --episodes 3 --seed 3 --out "$out/sq-sil" --quiet ||
+    return 1
+  env "$@" --algo stream-q --map "$map" --episodes 3 --seed 3 --out "$out/sq-pil" --quiet \
+    --compare "$out/sq-sil/result.json"
+}
+
+echo "[==========] Running 7 test(s)."
 if ! tools/experiment --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet ||
    ! tools/experiment --map "$map" --algo it2fnn-q --episodes 0 --seed 3 \
        --params-in "$out/sil/params.bin" --out "$out/sil0" --quiet; then
@@ -155,6 +164,7 @@ check mcu_reset_by_the_watchdog_resumes_and_the_run_goes_on reset_and_resumed "$
 check mcu_runs_a_host_trained_policy_as_the_host_does deployed_run "$@"
 check mcu_refuses_a_damaged_params_file_on_one_line damaged_params_refused "$@"
 check mcu_power_lost_in_a_deployed_run_is_configured_again_and_equals_host power_lost_in_a_deployed_run "$@"
+check mcu_stream_q_run_equals_host_run stream_q_run "$@"
 echo "[==========] $run test(s) run."
 echo "[  PASSED  ] $((run - failed)) test(s)."
 if [ "$failed" -gt 0 ]; then
