@@ -47,8 +47,8 @@ void it2_agent_reset(struct it2_agent *ag)
 /* ag->q is still Q at the state where the replaced action was chosen. */
 void it2_agent_override(struct it2_agent *ag, unsigned a)
 {
-    ag->a_prev = a;
-    ag->explored_prev = a != it2_policy_greedy(ag->q);
+    ag->pending.a = a;
+    ag->pending.explored = a != it2_policy_greedy(ag->q);
 }
 
 static float it2_max_q(const float q[IT2_N_OUT])
@@ -56,17 +56,29 @@ static float it2_max_q(const float q[IT2_N_OUT])
     return q[it2_policy_greedy(q)];
 }
 
+/* One copy for both callers: inlined twice it took the MCU image past its
+ * flash budget. */
+#if defined(__GNUC__)
+#define IT2_AGENT_NOINLINE __attribute__((noinline))
+#else
+#define IT2_AGENT_NOINLINE
+#endif
+
 /* Step on the pending transition, which got reward and bootstraps from
  * next. A refusal leaves the model as it was; it is counted, and the
  * robot goes on. */
-static void it2_agent_learn(struct it2_agent *ag, float reward, float next,
+static IT2_AGENT_NOINLINE void it2_agent_learn(struct it2_agent *ag, float reward, float next,
                             int end)
 {
-    const struct it2_transition t = {
-        ag->x_prev, ag->a_prev, reward, ag->cfg.gamma, next,
-        ag->explored_prev, (uint8_t)(end != 0),
-    };
-    int err = ag->model.update(ag->model.net, &t, &ag->td_error);
+    struct it2_transition *t = &ag->pending;
+    /* x is set here, not with the action: the agent may have been copied
+     * since (it2_app_init takes it by value). */
+    t->x = ag->x_prev;
+    t->reward = reward;
+    t->gamma = ag->cfg.gamma;
+    t->next = next;
+    t->end = (uint8_t)(end != 0);
+    int err = ag->model.update(ag->model.net, t, &ag->td_error);
     if (err == IT2_OK) {
         ag->updates++;
     } else {
@@ -89,8 +101,8 @@ int it2_agent_step(struct it2_agent *ag, const float x[IT2_N_IN],
         it2_agent_learn(ag, reward, next, 0);
     }
     memcpy(ag->x_prev, x, sizeof ag->x_prev);
-    ag->a_prev = a;
-    ag->explored_prev = a != greedy;
+    ag->pending.a = a;
+    ag->pending.explored = a != greedy;
     ag->has_prev = 1;
     *action = a;
     return IT2_OK;

@@ -31,8 +31,10 @@ struct it2_agent {
     struct it2_agent_cfg cfg;
     struct it2_rng rng;            /* exploration stream */
     float x_prev[IT2_N_IN];        /* state of the pending transition */
-    unsigned a_prev;               /* action taken there */
-    uint8_t explored_prev;         /* a_prev was not the greedy action */
+    struct it2_transition pending; /* its action, whether it was explored;
+                                      the rest filled in when it is learned
+                                      from. Here, not on the stack: the
+                                      MCU's control step has 1 KiB */
     uint8_t has_prev;              /* a transition waits for its reward */
     float q[IT2_N_OUT];            /* Q at the last state observed */
     float td_error;                /* TD error of the last update */

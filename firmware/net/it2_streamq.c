@@ -146,7 +146,7 @@ static void pass_from(const struct it2_streamq_layers *w, struct it2_streamq_pas
     dense(&w->w3[0][0], w->b3, ps->a2, q, IT2_N_OUT, SQ_H);
 }
 
-static int finite_input(const float x[IT2_N_IN])
+static IT2_STREAMQ_NOINLINE int finite_input(const float x[IT2_N_IN])
 {
     int ok = 1;
     for (unsigned i = 0; i < IT2_N_IN; i++)
