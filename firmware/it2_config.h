@@ -65,6 +65,15 @@
 #define MLP_HIDDEN 16
 #endif
 
+/* StreamQ(lambda) (--algo stream-q, docs/model.md, "StreamQ"): units in
+ * each of its two hidden layers. 13 is the most for which StreamQ (its
+ * weights, traces and update's working memory) fits in the static storage
+ * of IT2FNN-Q, which it shares, so that the MCU image carries both
+ * within its 4 KiB of static RAM. */
+#ifndef IT2_STREAMQ_HIDDEN
+#define IT2_STREAMQ_HIDDEN 13
+#endif
+
 /* Type reducer of the IT2FNN's layer 4 (enum km_algo of km/km.h):
  * KM_ALGO_KM, KM_ALGO_EKM or KM_ALGO_EIASC; all give the same interval,
  * EIASC fastest (docs/km.md). */
