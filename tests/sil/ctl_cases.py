@@ -419,7 +419,8 @@ def test_both_transports_give_the_same_run_for_every_algorithm_with_noise():
     for algo, extra in (("it2fnn-q", ("--noise", "0.05", "--eval-every", "2")),
                         ("fnn-q", ("--actuator-noise", "0.1", "--dropout", "0.1")),
                         ("fnn-q81", ("--noise", "0.05", "--range-origin", "surface")),
-                        ("bp-q", ("--noise", "0.05", "--sarsa"))):
+                        ("bp-q", ("--noise", "0.05", "--sarsa")),
+                        ("stream-q", ("--noise", "0.05", "--eval-every", "2"))):
         with tempfile.TemporaryDirectory() as out:
             same_on_both_transports(out, "default", algo, 4, 11, *extra)
 
