@@ -158,12 +158,13 @@ clean: ## remove build/
 #   paper  the sweep, the figures and their smoke suite
 #   viz    spy, log, replay, watch, render and their suite; RUN_LCM
 #   gym    It2Nav-v0 (gymnasium, it2lab) in build/venv and its suite
+#   viewers `make mcap`, `make foxglove`: runs in Foxglove and ROS 2, their suite
 #   drl    `make drl`: Stable-Baselines3 in build/venv-drl (opt-in)
 #   run    `make run` (uses RUN_LCM)
 #   bench  `make bench` (uses sim-bench)
 #   fuzz   `make fuzz`, the libFuzzer targets; their smoke runs in the tiers
 #   asan   `make test-asan`, the unit and SIL tiers under ASan and UBSan
-MK_FRAGMENTS := version lcm cli host sim inproc env net mcu consts paper viz gym drl run bench fuzz asan soak lint
+MK_FRAGMENTS := version lcm cli host sim inproc env net mcu consts paper viz gym viewers drl run bench fuzz asan soak lint
 include $(MK_FRAGMENTS:%=mk/%.mk)
 # A new fragment goes in the list above, in its place: never left out.
 MK_UNLISTED := $(filter-out $(MK_FRAGMENTS:%=mk/%.mk),$(wildcard mk/*.mk))
