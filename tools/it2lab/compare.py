@@ -33,6 +33,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 from paper.stats import mean_ci, median_ci, wilson  # noqa: E402
+from paper.sweep import parse_seeds  # noqa: E402
 
 SHIPPED = ("default", "cluttered", "corridor")
 UNIT_STEPS = 26000
@@ -42,14 +43,6 @@ EVAL_EVERY = 5
 LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q81": "FNN-Q81", "bp-q": "BP-Q", "stream-q": "StreamQ",
          "dqn-default": "DQN", "ppo-default": "PPO", "dqn-tuned": "DQN (tuned)",
          "ppo-tuned": "PPO (tuned)"}
-
-
-def parse_seeds(text):
-    seeds = []
-    for part in text.split(","):
-        lo, _, hi = part.partition("-")
-        seeds += list(range(int(lo), int(hi or lo) + 1))
-    return seeds
 
 
 def timed_run(cmd, log):

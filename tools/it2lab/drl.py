@@ -34,6 +34,9 @@ import time
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from paper.sweep import parse_seeds  # noqa: E402
+
 SHIPPED = ("default", "cluttered", "corridor")
 MAP_SEED_BASE = 1_000_000
 EPISODES_PER_MAP = 10
@@ -216,14 +219,6 @@ def run(a):
     last = {e["map"]: e["outcome"] for e in evals if e["steps"] == evals[-1]["steps"]}
     print("%s %s seed %d, %d steps in %.0f s: greedy %s" % (a.algo, a.setting, a.seed, a.steps,
                                                              wall, last), flush=True)
-
-
-def parse_seeds(text):
-    seeds = []
-    for part in text.split(","):
-        lo, _, hi = part.partition("-")
-        seeds += list(range(int(lo), int(hi or lo) + 1))
-    return seeds
 
 
 def study(a):
