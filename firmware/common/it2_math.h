@@ -7,6 +7,11 @@
 #include <stdint.h>
 #include <string.h>
 
+/* pi and the degree, in float32: one definition for the angles of the
+ * beams, the actions, the bearing and the shield's sweeps. */
+#define IT2_PI 3.14159265f
+#define IT2_DEG_TO_RAD 0.0174532925f
+
 /* e^x, within 2 ulp over the float range; 0 below -103.97, +inf above 88.72,
  * NaN for NaN. */
 float it2_expf(float x);

@@ -13,12 +13,9 @@
  * the robot goes straight on until it meets a boundary again. */
 #define IT2_DETOUR_BAND_M 0.1f
 #define IT2_DETOUR_CORNER_STEPS 6u
-#define IT2_DETOUR_PI 3.14159265f
-#define IT2_DETOUR_DEG_TO_RAD 0.0174532925f
 /* Half the width the robot needs through a gap, from its centre; the free
  * space a gap must show beyond its edges is the whole width. */
 #define IT2_DETOUR_KEEP_M ((float)HAL_ROBOT_RADIUS_M + IT2_DETOUR_GAP_CLEAR_M)
-
 
 static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
 
@@ -27,7 +24,7 @@ static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
  * earlier (IT2_DETOUR_BEHIND_*). */
 #define IT2_DETOUR_SCAN (HAL_BEAMS + 2u)
 #define IT2_DETOUR_SPACING_RAD \
-    ((float)HAL_BEAM_FAN_DEG * IT2_DETOUR_DEG_TO_RAD / (float)(HAL_BEAMS - 1))
+    ((float)HAL_BEAM_FAN_DEG * IT2_DEG_TO_RAD / (float)(HAL_BEAMS - 1))
 /* its cosine, to the a^6 term (a = 0.22 rad: within 2e-10), folded by the
  * compiler */
 #define IT2_DETOUR_SPACING_A2 (IT2_DETOUR_SPACING_RAD * IT2_DETOUR_SPACING_RAD)
@@ -295,12 +292,12 @@ void it2_detour_drove(struct it2_detour *dt, unsigned action, float step_m)
 /* The goal in the robot frame from its distance and bearing / pi. */
 static void it2_detour_goal(float d_goal, float bearing, float *gx, float *gy)
 {
-    float b = bearing * IT2_DETOUR_PI, flip = 1.0f, s, c;
-    if (b > 0.5f * IT2_DETOUR_PI) {
-        b -= IT2_DETOUR_PI;
+    float b = bearing * IT2_PI, flip = 1.0f, s, c;
+    if (b > 0.5f * IT2_PI) {
+        b -= IT2_PI;
         flip = -1.0f;
-    } else if (b < -0.5f * IT2_DETOUR_PI) {
-        b += IT2_DETOUR_PI;
+    } else if (b < -0.5f * IT2_PI) {
+        b += IT2_PI;
         flip = -1.0f;
     }
     it2_sincosf(b, &s, &c);
@@ -328,7 +325,7 @@ static unsigned it2_detour_aim(float x, float y)
     float best_dot = x; /* straight on: heading change 0 */
     for (unsigned a = 0; a < IT2_N_OUT; a++) {
         float s, c;
-        it2_sincosf(it2_detour_action_deg[a] * IT2_DETOUR_DEG_TO_RAD, &s, &c);
+        it2_sincosf(it2_detour_action_deg[a] * IT2_DEG_TO_RAD, &s, &c);
         float dot = c * x + s * y;
         if (dot > best_dot) {
             best_dot = dot;

@@ -3,7 +3,6 @@
 #include "common/it2_math.h"
 #include "robot/it2_drive.h"
 
-#define IT2_SHIELD_DEG_TO_RAD 0.0174532925f
 #define IT2_SHIELD_RADIUS_M ((float)HAL_ROBOT_RADIUS_M)
 /* Points of an action's arc tested: the ends of 4 equal parts of the period. */
 #define IT2_SHIELD_SAMPLES 4u
@@ -18,7 +17,7 @@ void it2_shield_cfg_default(struct it2_shield_cfg *cfg)
 
 void it2_shield_init(struct it2_shield *sh, const struct it2_shield_cfg *cfg)
 {
-    const float fan = (float)HAL_BEAM_FAN_DEG * IT2_SHIELD_DEG_TO_RAD;
+    const float fan = (float)HAL_BEAM_FAN_DEG * IT2_DEG_TO_RAD;
     sh->cfg = *cfg;
     sh->vetoes = 0;
     it2_shield_reset(sh);

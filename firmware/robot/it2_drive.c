@@ -2,8 +2,6 @@
 
 #include "common/it2_math.h"
 
-#define IT2_DEG_TO_RAD 0.0174532925f
-
 static const float it2_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
 
 float it2_action_angle(unsigned a)

@@ -3,8 +3,6 @@
 #include "common/it2_math.h"
 #include "it2_err.h"
 
-#define IT2_PI 3.14159265f
-
 static float it2_sector_min(const float *ranges, float range_max)
 {
     float m = range_max;
