@@ -40,7 +40,7 @@ FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all \
                 -fno-omit-frame-pointer
 FUZZ_COV     := $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_LINK    := $(FUZZ_SAN) -fsanitize=fuzzer
-FUZZ_FW_CFLAGS := -std=c99 -O2 -g $(FP_FLAGS) -fno-strict-aliasing $(FW_INC) $(FUZZ_COV)
+FUZZ_FW_CFLAGS := $(FW_STD) $(FW_INC) $(FUZZ_COV)
 FUZZ_CFLAGS  := $(FUZZ_FW_CFLAGS) $(WARN_FLAGS) -Itests/fuzz -Itests/unit -Ihal/mcu
 FUZZ_CXXFLAGS := -std=c++17 -O2 -g $(FP_FLAGS) $(WARN_FLAGS) -Itests/fuzz $(FUZZ_COV)
 
@@ -118,7 +118,7 @@ FUZZ_LCM_OBJS := $(LCM_C_SRCS:$(LCM_C_DIR)/%.c=$(FUZZ_DIR)/obj/gen/c/%.o)
 
 $(FUZZ_DIR)/obj/gen/c/%.o: $(LCM_C_DIR)/%.c $(LCM_C_HDRS)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) -std=c11 -O2 -g -w -I$(LCM_C_DIR) $(LCM_CFLAGS) $(FUZZ_COV) -c $< -o $@
+	$(FUZZ_CC) $(GEN_C11_CFLAGS) -I$(LCM_C_DIR) $(LCM_CFLAGS) $(FUZZ_COV) -c $< -o $@
 
 # Every type of hal/lcmtypes: X(type) for each, and their headers.
 FUZZ_LCM_LIST := $(FUZZ_DIR)/gen/fuzz_lcm_types.h

@@ -13,6 +13,6 @@ RUN_DIR  ?= $(BUILD)/run
 
 run: ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE=)
 	@tools/deps.sh test
-	@$(MAKE) --no-print-directory host lcm-net
+	@$(MAKE) -s --no-print-directory host lcm-net
 	$(VENV_PY) tools/experiment --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
 	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR) $(RUN_LCM)
