@@ -40,6 +40,9 @@ UNIT_STEPS = 26000
 BUDGETS = (1, 10)
 EPISODES = 1500
 EVAL_EVERY = 5
+COLOR = {"it2fnn-q": "tab:orange", "fnn-q81": "tab:blue", "bp-q": "tab:brown",
+         "stream-q": "tab:green", "dqn-default": "tab:red", "ppo-default": "tab:purple",
+         "dqn-tuned": "tab:pink", "ppo-tuned": "tab:gray"}
 LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q81": "FNN-Q81", "bp-q": "BP-Q", "stream-q": "StreamQ",
          "dqn-default": "DQN", "ppo-default": "PPO", "dqn-tuned": "DQN (tuned)",
          "ppo-tuned": "PPO (tuned)"}
@@ -228,8 +231,9 @@ def collect(a):
                         for em in r["eval_maps"]:
                             key = ("mapgen:" + em) if m == "mapgen" else em
                             cells.setdefault((key, algo, b), []).append(drl_point(r, em))
-                            if b == max(BUDGETS) and m != "mapgen":
-                                curves.setdefault((em, algo), []).append(
+                            if m != "mapgen":
+                                # A run's own budget sets its schedules: one line per budget.
+                                curves.setdefault((em, "%s@%dx" % (algo, b)), []).append(
                                     [(e["steps"], e["outcome"] == "goal") for e in r["evals"]
                                      if e["map"] == em])
     return cells, curves
@@ -285,23 +289,32 @@ def plot(curves, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, len(SHIPPED), figsize=(15, 4.2), sharey=True)
-    grid = [i * UNIT_STEPS // 4 for i in range(0, 41)]
+    fig, axes = plt.subplots(1, len(SHIPPED), figsize=(15, 4.6), sharey=True)
+    top = UNIT_STEPS * max(BUDGETS)
+    grid = [int(1000 * (top / 1000) ** (i / 60)) for i in range(61)]
     for ax, m in zip(axes, SHIPPED):
-        for (cm, algo), runs in sorted(curves.items()):
+        for (cm, key), runs in sorted(curves.items()):
             if cm != m:
                 continue
-            ys = []
+            algo, _, budget = key.partition("@")
+            end = max(s for c in runs for s, _ in c)
+            xs, ys = [], []
             for g in grid:
+                if g > end:
+                    break
                 ok = [next((good for s, good in reversed(c) if s <= g), False) for c in runs]
+                xs.append(g / 1000)
                 ys.append(sum(ok) / len(ok))
-            ax.plot([g / 1000 for g in grid], ys, label="%s (%d)" % (LABEL.get(algo, algo),
-                                                                    len(runs)))
+            label = LABEL.get(algo, algo) + (" (%s run)" % budget if budget else "")
+            ax.plot(xs, ys, label="%s, %d seeds" % (label, len(runs)), color=COLOR.get(algo),
+                    ls="--" if budget == "1x" else "-")
         ax.axvline(UNIT_STEPS / 1000, color="grey", lw=0.8, ls=":")
+        ax.set_xscale("log")
         ax.set_title(m)
-        ax.set_xlabel("environment steps (thousands)")
+        ax.set_xlabel("environment steps (thousands, log scale)")
     axes[0].set_ylabel("greedy policy at the goal (share of seeds)")
-    axes[-1].legend(fontsize=8, loc="lower right")
+    for ax in axes:
+        ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
