@@ -7,24 +7,28 @@
 #   make test-mcu   the MCU tests appended to TESTS_MCU below (QEMU); the
 #                   host-side ones of hal/mcu are in TESTS_UNIT
 #
-# BOARD picks hal/mcu/boards/<BOARD>/ (startup, linker script, drivers).
+# BOARD picks hal/mcu/boards/<BOARD>/ (startup, linker script, drivers);
+# its images go to build/mcu (mps2-an386, the default) or
+# build/mcu-<BOARD>.
 
 BOARD     ?= mps2-an386
+MCU_DEFAULT_BOARD := mps2-an386
 BOARD_DIR := hal/mcu/boards/$(BOARD)
 include $(BOARD_DIR)/board.mk
 
-MCU       := $(BUILD)/mcu
+MCU       := $(BUILD)/mcu$(if $(filter $(MCU_DEFAULT_BOARD),$(BOARD)),,-$(BOARD))
 MCU_CC    := arm-none-eabi-gcc
 MCU_AR    := arm-none-eabi-ar
 MCU_OBJCOPY := arm-none-eabi-objcopy
 
 # Budgets (bytes): flash text, static RAM (data + bss + noinit), the
 # control-step stack, and the whole image's stack (boot, parameters,
-# control loop, interrupts: what the linker script reserves).
-MCU_TEXT_MAX  := 24576
-MCU_RAM_MAX   := 4096
-MCU_STACK_MAX := 1024
-MCU_WHOLE_STACK_MAX := 1024
+# control loop, interrupts: what the linker script reserves). A board
+# may give its own (BOARD_TEXT_MAX, ...: a chip's memory).
+MCU_TEXT_MAX  := $(or $(BOARD_TEXT_MAX),24576)
+MCU_RAM_MAX   := $(or $(BOARD_RAM_MAX),4096)
+MCU_STACK_MAX := $(or $(BOARD_STACK_MAX),1024)
+MCU_WHOLE_STACK_MAX := $(or $(BOARD_WHOLE_STACK_MAX),1024)
 
 # IT2FNN-Q alone; 81 rules, so the KM index is one byte; no policy
 # selection (its parameter copy is past the RAM budget).
@@ -33,7 +37,7 @@ MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
 MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR)
 MCU_CFLAGS  := $(FW_STD) $(BOARD_CPU) $(MCU_DEFS) $(MCU_INC) \
                -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
-MCU_LDFLAGS := $(BOARD_CPU) -T$(BOARD_LD) -nostartfiles --specs=nano.specs \
+MCU_LDFLAGS := $(BOARD_CPU) $(BOARD_LDFLAGS) -T$(BOARD_LD) -nostartfiles --specs=nano.specs \
                -Wl,--gc-sections -Wl,--no-warn-rwx-segments
 MCU_LDLIBS  := -lc -lgcc
 
@@ -63,8 +67,8 @@ MCU_IMAGE_OBJS := $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_FW_OBJS)
 mcu-deps:
 	@tools/deps.sh mcu
 
-firmware: mcu-deps ## build the Cortex-M4F image build/mcu/it2nav.elf (.bin, .map); fails past a budget
-	@$(MAKE) --no-print-directory $(MCU)/it2nav.bin $(MCU)/budget.ok
+firmware: mcu-deps ## build the Cortex-M4F image build/mcu/it2nav.elf (.bin, .map; BOARD=); fails past a budget
+	@$(MAKE) --no-print-directory $(MCU)/it2nav.bin $(MCU)/budget.ok $(MCU_CHIP_ELF)
 
 $(MCU)/obj/firmware/%.o: firmware/%.c | mcu-deps
 	@mkdir -p $(@D)
@@ -93,12 +97,32 @@ $(MCU_ELF): $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 $(MCU)/%.bin: $(MCU)/%.elf
 	$(MCU_OBJCOPY) -O binary $< $@
 
+# A board whose emulator lacks what the real part has (netduinoplus2: the
+# flash controller) builds a second image for the part from
+# BOARD_CHIP_SRCS and BOARD_CHIP_LD, the same firmware and binding; `make
+# flash` programs it with BOARD_FLASH (a command of the ELF's path).
+ifdef BOARD_CHIP_SRCS
+MCU_CHIP_ELF := $(MCU)/it2nav-chip.elf
+MCU_CHIP_BOARD_OBJS := $(patsubst %,$(MCU)/obj/%.o,$(basename $(BOARD_CHIP_SRCS)))
+MCU_CHIP_LDFLAGS := $(subst -T$(BOARD_LD),-T$(BOARD_CHIP_LD),$(MCU_LDFLAGS))
+$(MCU_CHIP_ELF): $(MCU_MAIN_OBJ) $(MCU_CHIP_BOARD_OBJS) $(MCU_HAL_OBJS) $(MCU_IMAGE_FW) $(BOARD_CHIP_LD)
+	$(MCU_CC) $(MCU_CHIP_LDFLAGS) -Wl,-Map=$(MCU)/it2nav-chip.map $(MCU_MAIN_OBJ) \
+	  $(MCU_CHIP_BOARD_OBJS) $(MCU_HAL_OBJS) $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
+endif
+
+.PHONY: flash
+flash: mcu-deps ## program a real board (BOARD=netduinoplus2: OpenOCD and an ST-Link); not run by the tests
+	@$(if $(BOARD_FLASH),,echo "error: BOARD=$(BOARD) has nothing to flash" >&2; exit 1)
+	@$(MAKE) --no-print-directory $(MCU_CHIP_ELF)
+	$(call BOARD_FLASH,$(MCU_CHIP_ELF))
+
 # tools/mcu-size finds where the image's indirect calls go (the agent's
 # through struct it2_model, the frame encoder's putc) from the objects'
 # relocations and the DWARF types: no function names to keep up to date.
 MCU_SIZE = tools/mcu-size --elf $(MCU_ELF) --ci-dir $(MCU)/obj --loop mcu_app_run \
 	  --text-max $(MCU_TEXT_MAX) --ram-max $(MCU_RAM_MAX) --stack-max $(MCU_STACK_MAX) \
-	  --whole-stack-max $(MCU_WHOLE_STACK_MAX)
+	  --whole-stack-max $(MCU_WHOLE_STACK_MAX) $(BOARD_MEM_BUDGETS) \
+	  $(if $(BOARD_IRQ_HANDLERS),--irq "$(BOARD_IRQ_HANDLERS)")
 
 $(MCU)/budget.ok: $(MCU_ELF) tools/mcu-size
 	@$(MCU_SIZE) --quiet
@@ -257,7 +281,7 @@ PIL_ALGO     := $(if $(call mcu_given,ALGO),$(ALGO),it2fnn-q)
 PIL_DIR      ?= $(BUILD)/pil
 PIL_PARAMS   := $(if $(PARAMS_IN),--params-in $(abspath $(PARAMS_IN)))
 MCU_PIL = PYTHONPATH=$(abspath $(LCM_PY_DIR)) $(VENV_PY) tools/pil --python $(abspath $(VENV_PY)) \
-	--elf $(MCU_ELF) --qemu "$(BOARD_QEMU) -icount shift=0"
+	--elf $(MCU_ELF) --qemu "$(BOARD_QEMU) -icount shift=0" $(if $(BOARD_PIL_LINK),--link $(BOARD_PIL_LINK))
 
 .PHONY: pil
 pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 ALGO= PARAMS_IN=); build/pil/result.json, checked against the host run
