@@ -149,6 +149,28 @@ $(MCU_HOST)/test_mcu_hal: $(MCU_HOST)/obj/tests/mcu/test_mcu_hal.o $(MCU_HOST_OB
 
 TESTS_UNIT += $(MCU_HOST)/test_mcu_hal
 
+# The netduinoplus2 drivers of what QEMU does not model (flash controller,
+# IWDG, RCC) and its USART ring: the board's own .c files, their register
+# accesses routed to a fake (-DND2_FAKE_REGS, tests/mcu/test_nd2_regs.c).
+ND2_DIR       := hal/mcu/boards/netduinoplus2
+ND2_HOST      := $(MCU_HOST)/nd2
+ND2_HOST_SRCS := $(addprefix $(ND2_DIR)/,flash.c iwdg.c rcc.c uart.c)
+ND2_HOST_OBJS := $(ND2_HOST_SRCS:$(ND2_DIR)/%.c=$(ND2_HOST)/%.o)
+ND2_HOST_CFLAGS := -DND2_FAKE_REGS -I$(ND2_DIR)
+
+$(ND2_HOST)/%.o: $(ND2_DIR)/%.c
+	@mkdir -p $(@D)
+	$(CC) $(MCU_HOST_CFLAGS) $(ND2_HOST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(ND2_HOST)/test_nd2_regs.o: tests/mcu/test_nd2_regs.c
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu $(ND2_HOST_CFLAGS) -MMD -MP -c $< -o $@
+
+$(MCU_HOST)/test_nd2_regs: $(ND2_HOST)/test_nd2_regs.o $(ND2_HOST_OBJS)
+	$(CC) $^ -o $@ -lcmocka
+
+TESTS_UNIT += $(MCU_HOST)/test_nd2_regs
+
 # ---- golden vectors: host and MCU compute the same bits ----
 
 MCU_TESTS    := $(MCU)/tests
