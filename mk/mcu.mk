@@ -289,7 +289,8 @@ $(MCU_TESTS)/bench.elf: $(BENCH_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructions per control step (QEMU)
 	@$(MAKE) --no-print-directory $(MCU_ELF) $(MCU_TESTS)/bench.elf $(MCU_CHIP_ELF) >/dev/null
 	@$(MCU_SIZE)
-	$(if $(MCU_CHIP_ELF),@$(subst --elf $(MCU_ELF),--elf $(MCU_CHIP_ELF),$(MCU_SIZE)) | sed -n '1,9p')
+	$(if $(MCU_CHIP_ELF),@$(subst --elf $(MCU_ELF),--elf $(MCU_CHIP_ELF),$(MCU_SIZE)) \
+	  > $(MCU)/size-chip.txt && head -9 $(MCU)/size-chip.txt)
 	@timeout $(MCU_QEMU_TIMEOUT) $(MCU_QEMU_TEST) -icount shift=0 \
 	  -kernel $(MCU_TESTS)/bench.elf > $(MCU)/bench.txt
 	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(MCU)/bench.json \
