@@ -116,6 +116,7 @@ endif
 .PHONY: flash
 flash: mcu-deps ## program a real board (BOARD=netduinoplus2: OpenOCD and an ST-Link); not run by the tests
 	@$(if $(BOARD_FLASH),,echo "error: BOARD=$(BOARD) has nothing to flash" >&2; exit 1)
+	@tools/deps.sh flash
 	@$(MAKE) --no-print-directory $(MCU_CHIP_ELF)
 	$(call BOARD_FLASH,$(MCU_CHIP_ELF))
 

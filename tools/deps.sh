@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Install the Debian packages a make target needs, only those missing.
-# Usage: tools/deps.sh [--no-sudo] GROUP...   (groups: unit, test, mcu, viz, fuzz, lint)
+# Usage: tools/deps.sh [--no-sudo] GROUP...   (groups: unit, test, mcu, flash, viz, fuzz, lint)
 #   unit: build and run the unit tests (a C compiler and CMocka);
 #   test: build and run the host tree;  mcu: Cortex-M4F toolchain and QEMU;
+#   flash: OpenOCD, to program a real board (`make flash BOARD=netduinoplus2`);
 #   viz: Xvfb, Java and Tk for spy, watch and their tests;
 #   fuzz: clang with libFuzzer and the sanitizer runtimes (`make fuzz`);
 #   lint: cppcheck and clang (its C++ static analyzer) for `make lint`
@@ -15,6 +16,7 @@ declare -A GROUP=(
   [unit]="libcmocka-dev"
   [test]="build-essential libcmocka-dev libbox2d-dev nlohmann-json3-dev libglib2.0-dev pkg-config python3-venv iproute2"
   [mcu]="gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
+  [flash]="openocd"
   [viz]="xvfb x11-utils imagemagick default-jre default-jdk-headless python3-tk libtk8.6 fonts-dejavu-core"
   [fuzz]="clang libclang-rt-14-dev"
   [lint]="cppcheck clang"
