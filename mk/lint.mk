@@ -61,7 +61,7 @@ LINT_CPP_MCU  := $(LINT_CPPCHECK) --platform=arm32-wchar_t4 -D__GNUC__
 # The bench's rule-count rows build IT2_SETS 2..5; 3 is the default, the
 # others share it2fnn.c's evenly spread sets: one of them.
 LINT_SETS_FLAGS := -DIT2_SETS=2
-LINT_MCU_SRCS := $(sort $(wildcard hal/mcu/*.c) $(filter %.c,$(BOARD_SRCS)))
+LINT_MCU_SRCS := $(sort $(wildcard hal/mcu/*.c) $(filter %.c,$(BOARD_SRCS) $(BOARD_CHIP_SRCS)))
 
 LINT_RUNS := cpp-fw cpp-fw-mcu $(NET_VARIANTS:%=cpp-fw-net-%) cpp-fw-sets cpp-fake \
              cpp-hosthal cpp-cli cpp-mcu cpp-sim

@@ -54,13 +54,13 @@ static struct {
     unsigned tx_n;
 } fk;
 
-static int is_param(nd2_reg *reg)
+static int is_param(const nd2_reg *reg)
 {
     return (const volatile uint32_t *)reg >= nd2_fake_params &&
            (const volatile uint32_t *)reg < nd2_fake_params + PARAM_WORDS;
 }
 
-uint32_t nd2_fake_read(nd2_reg *reg)
+uint32_t nd2_fake_read(const nd2_reg *reg)
 {
     if (reg == &nd2_fake_flash.SR) {
         fk.sr_reads++;

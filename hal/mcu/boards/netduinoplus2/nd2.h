@@ -46,7 +46,7 @@ extern struct nd2_iwdg nd2_fake_iwdg;
 extern struct nd2_usart nd2_fake_usart;
 extern struct nd2_gpio nd2_fake_gpio;
 extern uint32_t nd2_fake_params[];
-uint32_t nd2_fake_read(nd2_reg *reg);
+uint32_t nd2_fake_read(const nd2_reg *reg);
 void nd2_fake_write(nd2_reg *reg, uint32_t v);
 #define ND2_RCC (&nd2_fake_rcc)
 #define ND2_FLASH (&nd2_fake_flash)

@@ -16,7 +16,7 @@
 static struct nd2_clocks nd2_clk;
 
 /* Wait until (reg & mask) == want; 1 when it got there. */
-static int wait_for(nd2_reg *reg, uint32_t mask, uint32_t want)
+static int wait_for(const nd2_reg *reg, uint32_t mask, uint32_t want)
 {
     for (uint32_t i = 0; i < ND2_RCC_POLLS; i++) {
         if ((ND2_RD(*reg) & mask) == want) {
@@ -47,14 +47,14 @@ void nd2_clock_init(void)
     struct nd2_rcc *rcc = ND2_RCC;
     struct nd2_flash *fl = ND2_FLASH;
     const uint32_t m = ND2_HSE_HZ / 1000000u; /* VCO input 1 MHz */
-    const uint32_t n = 336u, p = 2u, q = 7u;
+    const uint32_t n = 336u, q = 7u; /* and P = 2: PLLP's field 0 */
 
     ND2_WR(rcc->CR, ND2_RD(rcc->CR) | RCC_CR_HSEON);
     if (!wait_for(&rcc->CR, RCC_CR_HSERDY, RCC_CR_HSERDY)) {
         fall_back(out, ND2_CLOCK_HSI_NO_HSE);
         return;
     }
-    ND2_WR(rcc->PLLCFGR, RCC_PLLCFGR_SRC_HSE | m | (n << 6) | ((p / 2u - 1u) << 16) | (q << 24));
+    ND2_WR(rcc->PLLCFGR, RCC_PLLCFGR_SRC_HSE | m | (n << 6) | (q << 24));
     ND2_WR(rcc->CR, ND2_RD(rcc->CR) | RCC_CR_PLLON);
     if (!wait_for(&rcc->CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY)) {
         fall_back(out, ND2_CLOCK_HSI_NO_PLL);
