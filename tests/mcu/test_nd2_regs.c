@@ -40,6 +40,7 @@ static struct {
     unsigned erases, programs, writes_while_busy;
     uint32_t erased_sector;
     uint32_t iwdg_rlr_at_erase, iwdg_pr_at_erase;
+    unsigned dcache_resets;   /* DCRST written while DCEN was clear */
     /* RCC */
     int hse_starts, pll_locks, latency_sticks, switch_works;
     uint32_t acr_at_switch;
@@ -171,6 +172,11 @@ void nd2_fake_write(nd2_reg *reg, uint32_t v)
         nd2_fake_flash.SR &= ~(v & (FLASH_SR_ERRORS | FLASH_SR_EOP));
     } else if (is_param(reg)) {
         flash_memory_write(reg, v);
+    } else if (reg == &nd2_fake_flash.ACR) {
+        if ((v & FLASH_ACR_DCRST) && !(nd2_fake_flash.ACR & FLASH_ACR_DCEN) && !(v & FLASH_ACR_DCEN)) {
+            fk.dcache_resets++;
+        }
+        nd2_fake_flash.ACR = v;
     } else if (reg == &nd2_fake_rcc.CFGR) {
         if ((v & RCC_CFGR_SW_MASK) == RCC_CFGR_SW_PLL) {
             fk.acr_at_switch = nd2_fake_flash.ACR;
@@ -333,6 +339,15 @@ static void test_erasing_slot_1_erases_sector_11_and_locks_again(void **state)
     assert_int_equal(board_flash_slot(0)[5], 0u);
     assert_int_not_equal(nd2_fake_flash.CR & FLASH_CR_LOCK, 0);
     assert_int_equal(nd2_fake_flash.CR & FLASH_CR_SER, 0);
+}
+
+static void test_the_data_cache_is_reset_after_an_erase_while_disabled(void **state)
+{
+    (void)state;
+    nd2_fake_flash.ACR = FLASH_ACR_ICEN | FLASH_ACR_DCEN | 5u;
+    assert_int_equal(board_flash_erase(0), IT2_OK);
+    assert_true(fk.dcache_resets >= 1u);
+    assert_int_equal(nd2_fake_flash.ACR, FLASH_ACR_ICEN | FLASH_ACR_DCEN | 5u);
 }
 
 static void test_an_erase_error_flag_is_an_io_error(void **state)
@@ -594,6 +609,7 @@ int main(void)
         cmocka_unit_test_setup(test_a_word_that_was_not_erased_does_not_read_back_and_is_an_io_error, setup),
         cmocka_unit_test_setup(test_writes_outside_the_slots_are_refused, setup),
         cmocka_unit_test_setup(test_erasing_slot_1_erases_sector_11_and_locks_again, setup),
+        cmocka_unit_test_setup(test_the_data_cache_is_reset_after_an_erase_while_disabled, setup),
         cmocka_unit_test_setup(test_an_erase_error_flag_is_an_io_error, setup),
         cmocka_unit_test_setup(test_the_slots_are_sectors_10_and_11, setup),
         cmocka_unit_test_setup(test_watchdog_start_writes_the_start_access_and_reload_keys_in_order, setup),

@@ -48,10 +48,25 @@ int nd2_flash_unlock(void)
     return (ND2_RD(fl->CR) & FLASH_CR_LOCK) ? IT2_E_IO : IT2_OK;
 }
 
+/* The data cache keeps flash words the core read before an erase or a
+ * programming changed them (RM0090 3.5.2), and the slots are read as
+ * memory: reset it after each. It may only be reset while disabled. */
+static void flush_data_cache(void)
+{
+    struct nd2_flash *fl = ND2_FLASH;
+    uint32_t acr = ND2_RD(fl->ACR);
+    if (acr & FLASH_ACR_DCEN) {
+        ND2_WR(fl->ACR, acr & ~FLASH_ACR_DCEN);
+        ND2_WR(fl->ACR, (acr & ~FLASH_ACR_DCEN) | FLASH_ACR_DCRST);
+        ND2_WR(fl->ACR, acr);
+    }
+}
+
 void nd2_flash_lock(void)
 {
     struct nd2_flash *fl = ND2_FLASH;
     ND2_WR(fl->CR, FLASH_CR_LOCK);
+    flush_data_cache();
 }
 
 /* Start of an operation: idle, no stale flags, unlocked. */
@@ -100,6 +115,7 @@ int nd2_flash_program_words(nd2_reg *dst, const uint32_t *src, size_t n)
         if (err == IT2_OK) {
             err = take_errors();
         }
+        flush_data_cache(); /* the read-back below must see the cell */
         /* A cell that was not erased keeps old AND new: the controller
          * raises no flag for it, the read-back does. */
         if (err == IT2_OK && ND2_RD(dst[i]) != src[i]) {

@@ -107,6 +107,7 @@ void nd2_fake_write(nd2_reg *reg, uint32_t v);
 #define FLASH_ACR_PRFTEN (1u << 8)
 #define FLASH_ACR_ICEN (1u << 9)
 #define FLASH_ACR_DCEN (1u << 10)
+#define FLASH_ACR_DCRST (1u << 12)
 #define ND2_PLL_WAIT_STATES 5u /* 168 MHz at 2.7-3.6 V (RM0090 table 10) */
 
 /* Polls of a ready flag before giving up on it (a stuck oscillator, or
