@@ -228,6 +228,24 @@ static int setup(void **state)
     return 0;
 }
 
+/* ---- the register maps ---- */
+
+static void test_register_offsets_are_those_of_rm0090(void **state)
+{
+    (void)state;
+    assert_int_equal(offsetof(struct nd2_rcc, CFGR), 0x08);
+    assert_int_equal(offsetof(struct nd2_rcc, AHB1ENR), 0x30);
+    assert_int_equal(offsetof(struct nd2_rcc, APB2ENR), 0x44);
+    assert_int_equal(offsetof(struct nd2_rcc, BDCR), 0x70);
+    assert_int_equal(offsetof(struct nd2_rcc, CSR), 0x74);
+    assert_int_equal(offsetof(struct nd2_flash, SR), 0x0C);
+    assert_int_equal(offsetof(struct nd2_flash, CR), 0x10);
+    assert_int_equal(offsetof(struct nd2_iwdg, SR), 0x0C);
+    assert_int_equal(offsetof(struct nd2_usart, CR1), 0x0C);
+    assert_int_equal(offsetof(struct nd2_usart, GTPR), 0x18);
+    assert_int_equal(offsetof(struct nd2_gpio, AFR[1]), 0x24);
+}
+
 /* ---- the flash controller ---- */
 
 static void test_unlock_takes_the_two_keys_in_order(void **state)
@@ -598,6 +616,7 @@ static void test_putc_writes_the_byte_to_dr(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_register_offsets_are_those_of_rm0090, setup),
         cmocka_unit_test_setup(test_unlock_takes_the_two_keys_in_order, setup),
         cmocka_unit_test_setup(test_programming_is_refused_while_the_controller_stays_locked, setup),
         cmocka_unit_test_setup(test_programming_writes_the_words_and_locks_again, setup),

@@ -6,7 +6,8 @@
  * for the core (at 115200 a byte takes 87 us, a learning control step
  * up to 0.75 ms). The interrupt is the only writer of the head, the
  * main loop the only writer of the tail, each a byte-sized store, so
- * neither needs the other masked. A byte with no room in the ring is
+ * neither needs the other masked (one core: a compiler barrier keeps the
+ * byte's store before the head's, its load before the tail's). A byte with no room in the ring is
  * counted and dropped; so is an overrun. Either leaves a frame whose CRC
  * fails, which the receiver drops and the bridge sends again.
  * Transmission is polled: the firmware writes one answer per frame. */
@@ -16,6 +17,7 @@
 #define UART_BAUD 115200u
 #define RING_MASK (ND2_UART_RING - 1u)
 #define NVIC_ISER ((volatile uint32_t *)0xE000E100u)
+#define BARRIER() __asm__ volatile("" ::: "memory")
 
 static struct {
     uint8_t buf[ND2_UART_RING];
@@ -65,6 +67,7 @@ void USART1_IRQHandler(void)
         return;
     }
     rx.buf[rx.head] = b;
+    BARRIER();
     rx.head = next;
 }
 
@@ -74,7 +77,9 @@ int board_uart_getc(void)
     if (t == rx.head) {
         return -1;
     }
+    BARRIER();
     int b = rx.buf[t];
+    BARRIER();
     rx.tail = (uint8_t)(t + 1u);
     return b;
 }
