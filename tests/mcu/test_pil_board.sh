@@ -4,7 +4,10 @@
 # controller, each against the simulator on tests/mcu/maps/pil-room.json
 # (seed 3, 3 training episodes and the greedy one), give the same
 # episodes and greedy run, with the parameters stored after every
-# episode (--save-params: the board's parameter slots); a host-trained
+# episode (--save-params: the board's parameter slots) and line faults
+# injected (--corrupt-every 60: a bit flipped in every 60th frame to the
+# firmware, every 60th answer lost), which the firmware drops, counts and
+# recovers from through the repeats; a host-trained
 # policy uploaded to those slots (--params-in, --episodes 0) runs its
 # greedy run as the host does; and StreamQ's run equals the host's.
 #   test_pil_board.sh BOARD PIL-COMMAND...   (tools/pil with its --python --elf --qemu --link)
@@ -22,16 +25,19 @@ check() { # name, then the command
   if "$@"; then echo "[       OK ] $name"; else echo "[  FAILED  ] $name"; failed=$((failed + 1)); names+=("$name"); fi
 }
 
-stored_run() { # the parameters stored after every episode, the run the host's
+stored_run() { # parameters stored, line faults: the run the host's
   env "$@" --map "$map" --episodes 3 --seed 3 --out "$out/pil" --quiet --save-params \
-    --compare "$out/sil/result.json" || return 1
+    --corrupt-every 60 --compare "$out/sil/result.json" || return 1
   python3 - "$out/pil/mcu.json" <<'PY'
 import json, sys
-m = json.load(open(sys.argv[1]))["mcu"]
-print(f"  firmware: {m['frames']} frames, {m['corrupt']} corrupt, {m['updates']} updates, "
+s = json.load(open(sys.argv[1]))
+m, b = s["mcu"], s["bridge"]
+print(f"  injected {b['injected_tx']} flipped frames, {b['injected_rx']} lost answers; firmware: "
+      f"{m['frames']} frames, {m['corrupt']} corrupt, {m['repeats']} repeats, {m['updates']} updates, "
       f"stack {m['stack_bytes']} B, longest step {m['step_ticks_max']} ticks at {m['clock_hz']} Hz, "
       f"stored: {m['params']}")
-sys.exit(0 if m["result"] == 0 and m["params"] == 0 and m["updates"] > 0 else 1)
+sys.exit(0 if m["result"] == 0 and m["params"] == 0 and m["updates"] > 0 and b["injected_tx"] > 0
+         and m["corrupt"] >= b["injected_tx"] and m["repeats"] >= b["injected_rx"] > 0 else 1)
 PY
 }
 
@@ -61,7 +67,7 @@ if ! tools/experiment --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "
        --params-in "$out/sil/params.bin" --out "$out/sil0" --quiet; then
   echo "error: the host run failed" >&2; exit 1
 fi
-check "${board}_run_storing_its_parameters_equals_host_run" stored_run "$@"
+check "${board}_run_with_line_faults_storing_its_parameters_equals_host_run" stored_run "$@"
 check "${board}_runs_a_host_trained_policy_as_the_host_does" deployed_run "$@"
 check "${board}_stream_q_run_equals_host_run" stream_q_run "$@"
 echo "[==========] $run test(s) run."
