@@ -11,7 +11,8 @@
  *   on mps2-an386: erase sets ones, programming clears bits, a word that
  *   does not read back is IT2_E_IO. A slot is taken only when its magic
  *   and CRC check (mcu_params.c), so what RAM holds after a power-on
- *   never loads. Like QEMU's flash file, it does not outlive QEMU.
+ *   does not load (but at the CRC's odds of 2^-32). Like mps2-an386's code memory, it does not outlive
+ *   the QEMU process.
  * - SysTick counts at QEMU's fixed 168 MHz (hw/arm/netduinoplus2.c,
  *   SYSCLK_FRQ) whatever RCC is set to; QEMU's RCC reads 0, so the clock
  *   setup falls back to HSI (rcc.c), which is recorded and changes
