@@ -7,24 +7,31 @@
 #   make test-mcu   the MCU tests appended to TESTS_MCU below (QEMU); the
 #                   host-side ones of hal/mcu are in TESTS_UNIT
 #
-# BOARD picks hal/mcu/boards/<BOARD>/ (startup, linker script, drivers).
+# BOARD picks hal/mcu/boards/<BOARD>/ (startup, linker script, drivers);
+# its images go to build/mcu (mps2-an386, the default) or
+# build/mcu-<BOARD>.
 
 BOARD     ?= mps2-an386
+MCU_DEFAULT_BOARD := mps2-an386
 BOARD_DIR := hal/mcu/boards/$(BOARD)
 include $(BOARD_DIR)/board.mk
 
-MCU       := $(BUILD)/mcu
+MCU       := $(BUILD)/mcu$(if $(filter $(MCU_DEFAULT_BOARD),$(BOARD)),,-$(BOARD))
 MCU_CC    := arm-none-eabi-gcc
 MCU_AR    := arm-none-eabi-ar
 MCU_OBJCOPY := arm-none-eabi-objcopy
 
 # Budgets (bytes): flash text, static RAM (data + bss + noinit), the
 # control-step stack, and the whole image's stack (boot, parameters,
-# control loop, interrupts: what the linker script reserves).
-MCU_TEXT_MAX  := 24576
-MCU_RAM_MAX   := 4096
-MCU_STACK_MAX := 1024
-MCU_WHOLE_STACK_MAX := 1024
+# control loop, interrupts: what the linker script reserves). A board
+# may give its own (BOARD_TEXT_MAX, ...: a chip's memory).
+MCU_TEXT_MAX  := $(or $(BOARD_TEXT_MAX),24576)
+MCU_RAM_MAX   := $(or $(BOARD_RAM_MAX),4096)
+MCU_STACK_MAX := $(or $(BOARD_STACK_MAX),1024)
+MCU_WHOLE_STACK_MAX := $(or $(BOARD_WHOLE_STACK_MAX),1024)
+# Instructions per IT2FNN-Q control step, the mean (make size's bench):
+# training (choose + learn) and greedy, as make bench holds them.
+MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000
 
 # IT2FNN-Q alone; 81 rules, so the KM index is one byte; no policy
 # selection (its parameter copy is past the RAM budget).
@@ -33,7 +40,7 @@ MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
 MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR)
 MCU_CFLAGS  := $(FW_STD) $(BOARD_CPU) $(MCU_DEFS) $(MCU_INC) \
                -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
-MCU_LDFLAGS := $(BOARD_CPU) -T$(BOARD_LD) -nostartfiles --specs=nano.specs \
+MCU_LDFLAGS := $(BOARD_CPU) $(BOARD_LDFLAGS) -T$(BOARD_LD) -nostartfiles --specs=nano.specs \
                -Wl,--gc-sections -Wl,--no-warn-rwx-segments
 MCU_LDLIBS  := -lc -lgcc
 
@@ -63,8 +70,8 @@ MCU_IMAGE_OBJS := $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_FW_OBJS)
 mcu-deps:
 	@tools/deps.sh mcu
 
-firmware: mcu-deps ## build the Cortex-M4F image build/mcu/it2nav.elf (.bin, .map); fails past a budget
-	@$(MAKE) --no-print-directory $(MCU)/it2nav.bin $(MCU)/budget.ok
+firmware: mcu-deps ## build the Cortex-M4F image build/mcu/it2nav.elf (.bin, .map; BOARD=); fails past a budget
+	@$(MAKE) --no-print-directory $(MCU)/it2nav.bin $(MCU)/budget.ok $(MCU_CHIP_ELF)
 
 $(MCU)/obj/firmware/%.o: firmware/%.c | mcu-deps
 	@mkdir -p $(@D)
@@ -93,12 +100,33 @@ $(MCU_ELF): $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 $(MCU)/%.bin: $(MCU)/%.elf
 	$(MCU_OBJCOPY) -O binary $< $@
 
+# A board whose emulator lacks what the real part has (netduinoplus2: the
+# flash controller) builds a second image for the part from
+# BOARD_CHIP_SRCS and BOARD_CHIP_LD, the same firmware and binding; `make
+# flash` programs it with BOARD_FLASH (a command of the ELF's path).
+ifdef BOARD_CHIP_SRCS
+MCU_CHIP_ELF := $(MCU)/it2nav-chip.elf
+MCU_CHIP_BOARD_OBJS := $(patsubst %,$(MCU)/obj/%.o,$(basename $(BOARD_CHIP_SRCS)))
+MCU_CHIP_LDFLAGS := $(subst -T$(BOARD_LD),-T$(BOARD_CHIP_LD),$(MCU_LDFLAGS))
+$(MCU_CHIP_ELF): $(MCU_MAIN_OBJ) $(MCU_CHIP_BOARD_OBJS) $(MCU_HAL_OBJS) $(MCU_IMAGE_FW) $(BOARD_CHIP_LD)
+	$(MCU_CC) $(MCU_CHIP_LDFLAGS) -Wl,-Map=$(MCU)/it2nav-chip.map $(MCU_MAIN_OBJ) \
+	  $(MCU_CHIP_BOARD_OBJS) $(MCU_HAL_OBJS) $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
+endif
+
+.PHONY: flash
+flash: mcu-deps ## program a real board (BOARD=netduinoplus2: OpenOCD and an ST-Link); not run by the tests
+	@$(if $(BOARD_FLASH),,echo "error: BOARD=$(BOARD) has nothing to flash" >&2; exit 1)
+	@tools/deps.sh flash
+	@$(MAKE) --no-print-directory $(MCU_CHIP_ELF)
+	$(call BOARD_FLASH,$(MCU_CHIP_ELF))
+
 # tools/mcu-size finds where the image's indirect calls go (the agent's
 # through struct it2_model, the frame encoder's putc) from the objects'
 # relocations and the DWARF types: no function names to keep up to date.
 MCU_SIZE = tools/mcu-size --elf $(MCU_ELF) --ci-dir $(MCU)/obj --loop mcu_app_run \
 	  --text-max $(MCU_TEXT_MAX) --ram-max $(MCU_RAM_MAX) --stack-max $(MCU_STACK_MAX) \
-	  --whole-stack-max $(MCU_WHOLE_STACK_MAX)
+	  --whole-stack-max $(MCU_WHOLE_STACK_MAX) $(BOARD_MEM_BUDGETS) \
+	  $(if $(BOARD_IRQ_HANDLERS),--irq "$(BOARD_IRQ_HANDLERS)")
 
 $(MCU)/budget.ok: $(MCU_ELF) tools/mcu-size
 	@$(MCU_SIZE) --quiet
@@ -124,6 +152,28 @@ $(MCU_HOST)/test_mcu_hal: $(MCU_HOST)/obj/tests/mcu/test_mcu_hal.o $(MCU_HOST_OB
 	$(CC) $^ -o $@ -lcmocka
 
 TESTS_UNIT += $(MCU_HOST)/test_mcu_hal
+
+# The netduinoplus2 drivers of what QEMU does not model (flash controller,
+# IWDG, RCC) and its USART ring: the board's own .c files, their register
+# accesses routed to a fake (-DND2_FAKE_REGS, tests/mcu/test_nd2_regs.c).
+ND2_DIR       := hal/mcu/boards/netduinoplus2
+ND2_HOST      := $(MCU_HOST)/nd2
+ND2_HOST_SRCS := $(addprefix $(ND2_DIR)/,flash.c iwdg.c rcc.c uart.c)
+ND2_HOST_OBJS := $(ND2_HOST_SRCS:$(ND2_DIR)/%.c=$(ND2_HOST)/%.o)
+ND2_HOST_CFLAGS := -DND2_FAKE_REGS -I$(ND2_DIR)
+
+$(ND2_HOST)/%.o: $(ND2_DIR)/%.c
+	@mkdir -p $(@D)
+	$(CC) $(MCU_HOST_CFLAGS) $(ND2_HOST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(ND2_HOST)/test_nd2_regs.o: tests/mcu/test_nd2_regs.c
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu $(ND2_HOST_CFLAGS) -MMD -MP -c $< -o $@
+
+$(MCU_HOST)/test_nd2_regs: $(ND2_HOST)/test_nd2_regs.o $(ND2_HOST_OBJS)
+	$(CC) $^ -o $@ -lcmocka
+
+TESTS_UNIT += $(MCU_HOST)/test_nd2_regs
 
 # ---- golden vectors: host and MCU compute the same bits ----
 
@@ -173,10 +223,20 @@ $(eval $(call mcu_test_image,golden_test,$(GOLDEN_TEST_OBJS)))
 
 TESTS_MCU += $(MCU_TESTS)/golden_test
 
+# The board test: tests/mcu/board_test.c for mps2-an386, the default;
+# tests/mcu/board_test_<BOARD>.c for another board. The reset test and the
+# PIL test (below) are the default board's (its watchdog, its Ethernet);
+# the other boards get a PIL test of their own (test_pil_board.sh).
+ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 BOARD_TEST_OBJS := $(MCU)/obj/tests/mcu/board_test.o $(MCU)/obj/tests/mcu/mcu_harness.o
+else
+BOARD_TEST_OBJS := $(MCU)/obj/tests/mcu/board_test_$(BOARD).o $(MCU)/obj/tests/mcu/mcu_harness.o
+endif
 $(eval $(call mcu_test_image,board_test,$(BOARD_TEST_OBJS)))
 
 TESTS_MCU += $(MCU_TESTS)/board_test
+
+ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 
 # Resets as the board has them (a power cut in a save, a hang the watchdog
 # resets), one QEMU run across three starts: the flash driver wrapped to
@@ -186,11 +246,12 @@ RESET_TEST_OBJS := $(MCU)/obj/tests/mcu/reset_test.o $(MCU)/obj/tests/mcu/mcu_ha
 $(eval $(call mcu_test_image,reset_test,$(RESET_TEST_OBJS),-Xlinker --wrap=board_flash_program,-icount shift=0))
 
 TESTS_MCU += $(MCU_TESTS)/reset_test
+endif
 
 # ---- link and budget checks, as tests ----
 
 MCU_IMAGES := $(MCU_ELF) $(MCU_TESTS)/golden_test.elf $(MCU_TESTS)/board_test.elf \
-	$(MCU_TESTS)/reset_test.elf
+	$(if $(filter $(MCU_DEFAULT_BOARD),$(BOARD)),$(MCU_TESTS)/reset_test.elf,$(MCU_CHIP_ELF))
 
 $(MCU_TESTS)/check_mcu_link: $(MCU_IMAGES) tests/mcu/check_mcu_link.sh
 	@mkdir -p $(@D)
@@ -227,11 +288,14 @@ $(MCU_TESTS)/bench.elf: $(BENCH_OBJS) $(MCU_IMAGE_FW) $(BOARD_LD)
 	  $(MCU_IMAGE_FW) $(MCU_LDLIBS) -o $@
 
 size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructions per control step (QEMU)
-	@$(MAKE) --no-print-directory $(MCU_ELF) $(MCU_TESTS)/bench.elf >/dev/null
+	@$(MAKE) --no-print-directory $(MCU_ELF) $(MCU_TESTS)/bench.elf $(MCU_CHIP_ELF) >/dev/null
 	@$(MCU_SIZE)
+	$(if $(MCU_CHIP_ELF),@$(subst --elf $(MCU_ELF),--elf $(MCU_CHIP_ELF),$(MCU_SIZE)) \
+	  > $(MCU)/size-chip.txt && head -9 $(MCU)/size-chip.txt)
 	@timeout $(MCU_QEMU_TIMEOUT) $(MCU_QEMU_TEST) -icount shift=0 \
 	  -kernel $(MCU_TESTS)/bench.elf > $(MCU)/bench.txt
-	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(MCU)/bench.json
+	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(MCU)/bench.json \
+	  $(MCU_STEP_BUDGETS)
 
 # The same bench once more with QEMU's execution log: instructions per
 # step by function, training and greedy (docs/performance.md).
@@ -257,7 +321,7 @@ PIL_ALGO     := $(if $(call mcu_given,ALGO),$(ALGO),it2fnn-q)
 PIL_DIR      ?= $(BUILD)/pil
 PIL_PARAMS   := $(if $(PARAMS_IN),--params-in $(abspath $(PARAMS_IN)))
 MCU_PIL = PYTHONPATH=$(abspath $(LCM_PY_DIR)) $(VENV_PY) tools/pil --python $(abspath $(VENV_PY)) \
-	--elf $(MCU_ELF) --qemu "$(BOARD_QEMU) -icount shift=0"
+	--elf $(MCU_ELF) --qemu "$(BOARD_QEMU) -icount shift=0" $(if $(BOARD_PIL_LINK),--link $(BOARD_PIL_LINK))
 
 .PHONY: pil
 pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 ALGO= PARAMS_IN=); build/pil/result.json, checked against the host run
@@ -293,4 +357,40 @@ $(MCU_TESTS)/test_pil: tests/mcu/test_pil.sh $(MCU_ELF) $(MCU_HANG_ELF) $(MCU_PO
 	  "$(CURDIR)" "$(abspath $(MCU_HANG_ELF))" "$(abspath $(MCU_POWER_ELF))" '$(MCU_PIL)' > $@
 	@chmod +x $@
 
+ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 TESTS_MCU += $(MCU_TESTS)/test_pil
+endif
+
+# The command tools/pil runs for this BOARD (for a test on another board).
+.PHONY: mcu-pil-command
+mcu-pil-command:
+	@echo '$(MCU_PIL)'
+
+# The other boards, each a short PIL run against the host in `make
+# test-mcu` (tests/mcu/test_pil_board.sh), its image and tools/pil
+# command from a make of that BOARD.
+ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
+MCU_OTHER_BOARDS := netduinoplus2
+.PHONY: mcu-force
+mcu-force:
+define mcu_board_pil_test
+$(MCU_TESTS)/test_pil_$(1): tests/mcu/test_pil_board.sh $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) mcu-force | lcm-net
+	@mkdir -p $$(@D)
+	@$$(MAKE) --no-print-directory BOARD=$(1) firmware
+	@printf '#!/bin/sh\n# generated by mk/mcu.mk\ncd %s && exec tests/mcu/test_pil_board.sh $(1) %s\n' \
+	  "$$(CURDIR)" "$$$$($$(MAKE) -s --no-print-directory BOARD=$(1) mcu-pil-command)" > $$@
+	@chmod +x $$@
+
+TESTS_MCU += $(MCU_TESTS)/test_pil_$(1)
+
+$(MCU_TESTS)/board_test_$(1): mcu-force
+	@mkdir -p $$(@D)
+	@$$(MAKE) --no-print-directory BOARD=$(1) $(BUILD)/mcu-$(1)/tests/board_test
+	@printf '#!/bin/sh\n# generated by mk/mcu.mk\nexec %s\n' "$$(abspath $(BUILD)/mcu-$(1)/tests/board_test)" > $$@
+	@chmod +x $$@
+
+TESTS_MCU += $(MCU_TESTS)/board_test_$(1)
+endef
+$(foreach b,$(MCU_OTHER_BOARDS),$(eval $(call mcu_board_pil_test,$(b))))
+endif
+
