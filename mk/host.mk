@@ -1,6 +1,9 @@
 # Host binding of the HAL (hal/host/*.c, LCM in lockstep) and the LCM C
 # codecs it uses, linked into build/host/it2nav for `it2nav run`. After
-# lcm.mk (the LCM variables) and cli.mk (CLI_CFLAGS, CLI_LDLIBS).
+# lcm.mk (the LCM variables) and cli.mk (CLI_CFLAGS, CLI_LDLIBS). The
+# messages' HMAC-SHA-256 tags are OpenSSL's libcrypto (Debian libssl-dev,
+# tools/deps.sh's test group): only here and in it2sim's LCM link, never in
+# hal/inproc, the simulator's library or the learning environment.
 
 HOSTHAL_SRCS := $(sort $(wildcard hal/host/*.c))
 HOSTHAL_OBJS := $(HOSTHAL_SRCS:%.c=$(HOST)/obj/%.o)
@@ -18,5 +21,6 @@ $(HOST)/obj/gen/c/%.o: $(HOST)/gen/c/%.c $(LCM_C_HDRS)
 	$(CC) $(GEN_C11_CFLAGS) -I$(LCM_C_DIR) $(LCM_CFLAGS) -c $< -o $@
 
 CLI_CFLAGS += -Ihal/host
-CLI_LDLIBS += $(HOSTHAL_OBJS) $(LCM_C_OBJS) $(LCM_LIBS)
+HOSTHAL_LIBS := -lcrypto
+CLI_LDLIBS += $(HOSTHAL_OBJS) $(LCM_C_OBJS) $(LCM_LIBS) $(HOSTHAL_LIBS)
 $(HOST)/it2nav: $(HOSTHAL_OBJS) $(LCM_C_OBJS)

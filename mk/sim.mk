@@ -2,7 +2,9 @@
 
 # The core (everything but the program and its LCM link) is the library
 # build/host/libit2sim.a behind sim/include/it2sim.h; it2sim is that
-# library plus main.cpp and link.cpp. Nothing is built twice.
+# library plus main.cpp and link.cpp. Nothing is built twice. Only the
+# program links libcrypto (the messages' HMAC-SHA-256 tags, link.cpp): the
+# library, and so hal/inproc and env/, do not.
 SIM       := $(HOST)/it2sim
 SIM_LIB   := $(HOST)/libit2sim.a
 SIM_SRCS  := $(sort $(wildcard sim/*.cpp))
@@ -15,7 +17,7 @@ SIM_LIB_LIBS := -lbox2d -lstdc++ -lm
 # LCM_CXXFLAGS (mk/lcm.mk): the generated headers -isystem, and
 # -fno-strict-aliasing, which lcm_coretypes.h needs to decode floats.
 SIM_CXXFLAGS := $(HOST_CXXFLAGS) -Ihal/include $(VERSION_INC) $(LCM_CXXFLAGS)
-SIM_LIBS  := $(LCM_LIBS) -lbox2d -lz
+SIM_LIBS  := $(LCM_LIBS) -lbox2d -lz -lcrypto
 
 SIL_RUNNER := $(HOST)/tests/sil-tests
 SIL_SRCS   := $(sort $(wildcard tests/sil/*.py))

@@ -1,12 +1,22 @@
 #include "link.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <iterator>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
+#include <stdexcept>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <openssl/core_names.h>
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
 #include <zlib.h>
 
 namespace it2sim {
@@ -40,15 +50,115 @@ uint32_t message_crc(const uint8_t* data, size_t n)
     return static_cast<uint32_t>(crc32(0L, data, static_cast<uInt>(n - 4)));
 }
 
-Link::Link(const std::string& url) : lcm_(url), run_id_(random_run_id())
+bool read_key_file(const std::string& path, Key* key, std::string* err)
+{
+    const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        *err = path + ": " + std::strerror(errno);
+        return false;
+    }
+    struct stat st {};
+    uint8_t buf[kKeyBytes + 1];
+    ssize_t n = -1;
+    bool ok = false;
+    if (fstat(fd, &st) != 0) {
+        *err = path + ": " + std::strerror(errno);
+    } else if (!S_ISREG(st.st_mode)) {
+        *err = path + ": not a regular file";
+    } else if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+        // A key others can read authenticates nothing.
+        char mode[8];
+        std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(st.st_mode & 0777));
+        *err = path + ": readable by others (mode " + mode + "): chmod 600 it";
+    } else if ((n = read(fd, buf, sizeof buf)) != static_cast<ssize_t>(kKeyBytes)) {
+        *err = n < 0 ? path + ": " + std::strerror(errno)
+                     : path + ": not a key: " +
+                           (n > static_cast<ssize_t>(kKeyBytes)
+                                ? "more than " + std::to_string(kKeyBytes)
+                                : std::to_string(n)) +
+                           " bytes, not " + std::to_string(kKeyBytes);
+    } else {
+        std::copy(buf, buf + kKeyBytes, key->begin());
+        ok = true;
+    }
+    OPENSSL_cleanse(buf, sizeof buf);
+    close(fd);
+    return ok;
+}
+
+// Keyed once; each message re-initialises the context with the same key
+// (EVP_MAC_init with none), a quarter of the cost of a one-shot HMAC().
+Signer::Signer(const Key* key)
+{
+    if (key == nullptr) {
+        return;
+    }
+    char digest[] = "SHA256";
+    OSSL_PARAM params[] = {
+        OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest, 0),
+        OSSL_PARAM_construct_end(),
+    };
+    mac_ = EVP_MAC_fetch(nullptr, "HMAC", nullptr);
+    ctx_ = mac_ != nullptr ? EVP_MAC_CTX_new(mac_) : nullptr;
+    if (ctx_ == nullptr || EVP_MAC_init(ctx_, key->data(), key->size(), params) != 1) {
+        EVP_MAC_CTX_free(ctx_);
+        EVP_MAC_free(mac_);
+        throw std::runtime_error("cannot set up HMAC-SHA-256 (OpenSSL)");
+    }
+}
+
+Signer::~Signer()
+{
+    EVP_MAC_CTX_free(ctx_);
+    EVP_MAC_free(mac_);
+}
+
+void Signer::tag(const uint8_t* data, size_t n, uint8_t out[kTagBytes])
+{
+    uint8_t mac[EVP_MAX_MD_SIZE];
+    size_t len = 0;
+    if (EVP_MAC_init(ctx_, nullptr, 0, nullptr) != 1 ||
+        EVP_MAC_update(ctx_, data, n - kTagBytes - 4) != 1 ||
+        EVP_MAC_final(ctx_, mac, &len, sizeof mac) != 1 || len < kTagBytes) {
+        throw std::runtime_error("HMAC-SHA-256 failed (OpenSSL)");
+    }
+    std::copy(mac, mac + kTagBytes, out);
+}
+
+void Signer::seal(uint8_t* data, size_t n)
+{
+    uint8_t* t = data + n - 4 - kTagBytes;
+    std::fill(t, t + kTagBytes, uint8_t{0});
+    if (ctx_ != nullptr) {
+        tag(data, n, t);
+    }
+    const uint32_t crc = message_crc(data, n);
+    for (int i = 0; i < 4; ++i) {
+        data[n - 4 + static_cast<size_t>(i)] = static_cast<uint8_t>(crc >> (24 - 8 * i));
+    }
+}
+
+bool Signer::tag_ok(const uint8_t* data, size_t n)
+{
+    if (ctx_ == nullptr) {
+        return true;
+    }
+    uint8_t want[kTagBytes];
+    tag(data, n, want);
+    return CRYPTO_memcmp(want, data + n - 4 - kTagBytes, kTagBytes) == 0;
+}
+
+Link::Link(const std::string& url, const Key* key)
+    : lcm_(url), signer_(key), run_id_(random_run_id())
 {
     if (lcm_.good()) {
         lcm_.subscribe(kMotorsChannel, &Link::on_motors, this);
     }
 }
 
-// The crc is every message's last field, so it is patched into the last
-// 4 bytes of the encoding (big-endian, as LCM writes an int32).
+// The tag and the crc are every message's last fields, so they are patched
+// into the last 12 bytes of the encoding (the crc big-endian, as LCM writes
+// an int32).
 template <class Msg>
 void Link::publish_sealed(const char* channel, Msg msg)
 {
@@ -59,10 +169,7 @@ void Link::publish_sealed(const char* channel, Msg msg)
     if (msg.encode(buf_.data(), 0, n) != n) {
         return;
     }
-    const uint32_t crc = message_crc(buf_.data(), buf_.size());
-    for (int i = 0; i < 4; ++i) {
-        buf_[static_cast<size_t>(n - 4 + i)] = static_cast<uint8_t>(crc >> (24 - 8 * i));
-    }
+    signer_.seal(buf_.data(), buf_.size());
     if (lcm_.publish(channel, buf_.data(), static_cast<unsigned>(n)) != 0 && !publish_failed_) {
         publish_failed_ = true;
         std::fprintf(stderr, "warning: it2sim: LCM publish failed on %s; will retry\n", channel);
@@ -156,6 +263,11 @@ void Link::on_motors(const lcm::ReceiveBuffer* rbuf, const std::string&)
     if (message_crc(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size) !=
         static_cast<uint32_t>(msg.crc)) {
         ++drops_.bad_crc;
+        return;
+    }
+    // Before pairing: an unsigned claim takes no run.
+    if (!signer_.tag_ok(static_cast<const uint8_t*>(rbuf->data), rbuf->data_size)) {
+        ++drops_.bad_tag;
         return;
     }
     if (!from_our_controller(msg)) {

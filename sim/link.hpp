@@ -6,11 +6,19 @@
 // one controller: the first that claims it (docs/simulator.md, "Run id,
 // controller id, CRC"). Commands of other runs or controllers, corrupt
 // ones, and ones ahead of the awaited seq are dropped and counted.
+//
+// Those checks stop accidents, not a forger who copies ids and computes a
+// CRC: with the run's key (--key-file) every message also carries a tag,
+// HMAC-SHA-256 truncated to 8 bytes (OpenSSL's), and a command without the
+// key's tag is dropped before any other rule sees it, a claim included.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <openssl/types.h>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -34,10 +42,44 @@ extern const char* const kEpisodeChannel;  // IT2_EPISODE
 // (zlib's crc32, the firmware's it2_crc32).
 uint32_t message_crc(const uint8_t* data, size_t n);
 
+// The run's key: 32 bytes, the tag's HMAC-SHA-256 key.
+constexpr size_t kKeyBytes = 32;
+constexpr size_t kTagBytes = 8;
+using Key = std::array<uint8_t, kKeyBytes>;
+
+// The key in the file at path: false, with one line in *err, when it
+// cannot be read, group or others may read or write it, or it is not
+// exactly kKeyBytes long. Unlinks nothing (the file is the caller's).
+bool read_key_file(const std::string& path, Key* key, std::string* err);
+
+// The tag and crc of every message (hal/lcmtypes/sensor_frame_t.lcm): the
+// first kTagBytes of HMAC-SHA-256(key, data[0 : n - 12]) in
+// data[n - 12 : n - 4], then the CRC-32 of data[0 : n - 4]. Without a key
+// (--insecure) tags are all 0 and none is checked.
+class Signer {
+public:
+    explicit Signer(const Key* key);  // nullptr: no key
+    ~Signer();
+    Signer(const Signer&) = delete;
+    Signer& operator=(const Signer&) = delete;
+
+    bool keyed() const { return ctx_ != nullptr; }
+    // Writes the tag and crc into the last 12 bytes of the n-byte data.
+    void seal(uint8_t* data, size_t n);
+    // true when the n-byte data carries the key's tag (always without a key).
+    bool tag_ok(const uint8_t* data, size_t n);
+
+private:
+    void tag(const uint8_t* data, size_t n, uint8_t out[kTagBytes]);
+    EVP_MAC* mac_ = nullptr;
+    EVP_MAC_CTX* ctx_ = nullptr;
+};
+
 class Link {
 public:
-    // url: an LCM provider URL, "" for LCM's default. Draws the run id.
-    explicit Link(const std::string& url);
+    // url: an LCM provider URL, "" for LCM's default; key: the run's, or
+    // nullptr (--insecure). Draws the run id.
+    Link(const std::string& url, const Key* key);
     Link(const Link&) = delete;
     Link& operator=(const Link&) = delete;
 
@@ -70,6 +112,7 @@ private:
     void publish_sealed(const char* channel, Msg msg);
 
     lcm::LCM lcm_;
+    Signer signer_;
     int64_t run_id_ = 0;
     int64_t ctl_id_ = 0;  // the controller the run is paired with, 0 until a claim
     bool paired_now_ = false;

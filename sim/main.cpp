@@ -6,6 +6,8 @@
 #include <memory>
 #include <thread>
 
+#include <openssl/crypto.h>
+
 #include "config.hpp"
 #include "instance.hpp"
 #include "link.hpp"
@@ -19,12 +21,12 @@ namespace {
 void report_link(const Link& link)
 {
     const Drops& d = link.drops();
-    if (d.bad_crc + d.wrong_run + d.other_controller + d.unexpected_seq > 0) {
+    if (d.bad_crc + d.bad_tag + d.wrong_run + d.other_controller + d.unexpected_seq > 0) {
         // Undecodable ones are on the "refused motor commands" line.
         std::fprintf(stderr,
                      "warning: it2sim: dropped motor commands: %ld bad CRC, %ld wrong run id, "
-                     "%ld other controller, %ld unexpected seq\n",
-                     d.bad_crc, d.wrong_run, d.other_controller, d.unexpected_seq);
+                     "%ld other controller, %ld unexpected seq, %ld bad tag\n",
+                     d.bad_crc, d.wrong_run, d.other_controller, d.unexpected_seq, d.bad_tag);
     }
     const Refusals& r = link.refusals();
     if (r.undecodable + r.bad_speed + r.bad_reward > 0) {
@@ -89,7 +91,27 @@ int run_main(int argc, char** argv)
         return 0;
     }
 
-    Link link(opt.lcm_url);
+    // Without a key anyone on the bus can drive the robot: only on request.
+    if (!opt.key_file.empty() && opt.insecure) {
+        std::fprintf(stderr, "error: it2sim: --key-file and --insecure exclude each other\n");
+        return 2;
+    }
+    if (opt.key_file.empty() && !opt.insecure) {
+        std::fprintf(stderr, "error: it2sim: no key: pass --key-file FILE (tools/experiment "
+                             "makes one per run) or --insecure\n");
+        return 2;
+    }
+    Key key{};
+    if (!opt.key_file.empty() && !read_key_file(opt.key_file, &key, &err)) {
+        std::fprintf(stderr, "error: it2sim: --key-file: %s\n", err.c_str());
+        return 2;
+    }
+    if (opt.insecure) {
+        std::fprintf(stderr, "it2sim: --insecure: messages are not authenticated; anyone on "
+                             "the bus can drive this run\n");
+    }
+    Link link(opt.lcm_url, opt.insecure ? nullptr : &key);
+    OPENSSL_cleanse(key.data(), key.size());
     if (!link.good()) {
         std::fprintf(stderr, "error: it2sim: cannot open LCM provider '%s' (try tools/lcm-net)\n",
                      opt.lcm_url.c_str());

@@ -9,6 +9,8 @@ namespace it2sim {
 struct Options {
     std::string map_path;
     std::string lcm_url;        // "" = LCM's default
+    std::string key_file;       // the run's key (--key-file); "" = none
+    bool insecure = false;      // no key: unauthenticated messages (--insecure)
     int episodes = 100;         // training episodes before the greedy one
     uint64_t seed = 1;
     double noise = 0.0;         // fraction, [0, 1)

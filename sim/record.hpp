@@ -42,6 +42,7 @@ struct ProbeRecord {
 struct Drops {
     long undecodable = 0;       // not a motor_command_t: wrong size, does not decode
     long bad_crc = 0;           // decodes, but its crc does not match its bytes
+    long bad_tag = 0;           // crc right, but its tag is not the run key's (keyed runs only)
     long wrong_run = 0;         // another run's id
     long other_controller = 0;  // this run's id, but not from the controller it is paired with
     long unexpected_seq = 0;    // from that controller, but for a frame not yet sent

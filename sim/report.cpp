@@ -80,6 +80,7 @@ std::string render(const RunInfo& info, const RunRecord& run)
     const Drops& d = run.dropped;
     s += "  \"dropped\": {\"undecodable\": " + std::to_string(d.undecodable) +
          ", \"bad_crc\": " + std::to_string(d.bad_crc) +
+         ", \"bad_tag\": " + std::to_string(d.bad_tag) +
          ", \"wrong_run\": " + std::to_string(d.wrong_run) +
          ", \"other_controller\": " + std::to_string(d.other_controller) +
          ", \"unexpected_seq\": " + std::to_string(d.unexpected_seq) + "},\n";

@@ -2,7 +2,7 @@
 # Install the Debian packages a make target needs, only those missing.
 # Usage: tools/deps.sh [--no-sudo] GROUP...   (groups: unit, test, mcu, viz, fuzz, lint)
 #   unit: build and run the unit tests (a C compiler and CMocka);
-#   test: build and run the host tree;  mcu: Cortex-M4F toolchain and QEMU;
+#   test: build and run the host tree (libssl-dev: the messages' HMAC tags);  mcu: Cortex-M4F toolchain and QEMU;
 #   viz: Xvfb, Java and Tk for spy, watch and their tests;
 #   fuzz: clang with libFuzzer and the sanitizer runtimes (`make fuzz`);
 #   lint: cppcheck and clang (its C++ static analyzer) for `make lint`
@@ -13,7 +13,7 @@ set -euo pipefail
 
 declare -A GROUP=(
   [unit]="libcmocka-dev"
-  [test]="build-essential libcmocka-dev libbox2d-dev nlohmann-json3-dev libglib2.0-dev pkg-config python3-venv iproute2"
+  [test]="build-essential libcmocka-dev libbox2d-dev nlohmann-json3-dev libglib2.0-dev libssl-dev pkg-config python3-venv iproute2"
   [mcu]="gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
   [viz]="xvfb x11-utils imagemagick default-jre default-jdk-headless python3-tk libtk8.6 fonts-dejavu-core"
   [fuzz]="clang libclang-rt-14-dev"

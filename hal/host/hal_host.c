@@ -10,19 +10,31 @@
  * simulator's first frame (seq 0, ctl_id 0) calls for a controller; we
  * claim it and wait, without telling the firmware, until its frames carry
  * our ctl_id. Another controller may win the claim: then we let that run
- * go and wait for the next call, and our firmware has seen nothing. */
+ * go and wait for the next call, and our firmware has seen nothing.
+ *
+ * Those checks stop accidents, not a forger who copies ids and computes a
+ * CRC; so with the run's key every message also carries a tag (HMAC-SHA-
+ * 256, OpenSSL's, truncated to 8 bytes), and a frame without the key's
+ * tag is dropped before any of the rules above sees it: a forged call is
+ * never claimed, a forged frame never delivered. */
 #define _GNU_SOURCE /* getrandom */
 #include "hal.h"
 #include "hal_host.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/random.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <lcm/lcm.h>
+#include <openssl/core_names.h>
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
 
 #include "common/it2_crc32.h"
 #include "it2_err.h"
@@ -35,7 +47,7 @@ enum host_link {
     HOST_PAIRED,    /* host_run's frames carry our ctl_id: they are ours */
 };
 
-static struct hal_host_cfg host_cfg = { NULL, NULL, "it2nav" };
+static struct hal_host_cfg host_cfg = { NULL, NULL, "it2nav", NULL };
 static lcm_t *host_lcm;
 static lcm_subscription_t *host_sub;
 static struct hal_host_stats host_stats;
@@ -50,6 +62,12 @@ static int pending_valid;
 static int32_t last_seq = -1;        /* seq of the last frame delivered */
 static uint8_t cached_cmd[256];      /* encoded answer to last_seq */
 static int cached_len;
+
+/* HMAC-SHA-256 keyed once: each message re-initialises it with the same
+ * key (EVP_MAC_init with no key), a quarter of the cost of a one-shot
+ * HMAC() that fetches the algorithm every time. NULL: no key. */
+static EVP_MAC *host_mac;
+static EVP_MAC_CTX *host_mac_ctx;
 
 void hal_host_configure(const struct hal_host_cfg *cfg)
 {
@@ -88,15 +106,115 @@ static int64_t host_random_id(void)
     return v != 0 ? (int64_t)v : 1; /* 0 means "no controller" on the wire */
 }
 
-/* The crc is the message's last field: CRC-32 of the n - 4 bytes before
- * it, written big-endian as LCM writes an int32. */
-static void host_seal(uint8_t *buf, int n)
+int hal_host_read_key(const char *path, uint8_t key[HAL_HOST_KEY_BYTES], const char *who)
 {
+    int fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        fprintf(stderr, "error: %s: --key-file: %s: %s\n", who, path, strerror(errno));
+        return IT2_E_INVAL;
+    }
+    struct stat st;
+    int r = IT2_E_INVAL;
+    uint8_t buf[HAL_HOST_KEY_BYTES + 1];
+    ssize_t n = -1;
+    if (fstat(fd, &st) != 0) {
+        fprintf(stderr, "error: %s: --key-file: %s: %s\n", who, path, strerror(errno));
+    } else if (!S_ISREG(st.st_mode)) {
+        fprintf(stderr, "error: %s: --key-file: %s: not a regular file\n", who, path);
+    } else if (st.st_mode & (S_IRWXG | S_IRWXO)) {
+        /* A key others can read authenticates nothing. */
+        fprintf(stderr, "error: %s: --key-file: %s: readable by others (mode %03o): "
+                "chmod 600 it\n", who, path, (unsigned)(st.st_mode & 0777));
+    } else if ((n = read(fd, buf, sizeof buf)) != HAL_HOST_KEY_BYTES) {
+        if (n < 0) {
+            fprintf(stderr, "error: %s: --key-file: %s: %s\n", who, path, strerror(errno));
+        } else {
+            fprintf(stderr, "error: %s: --key-file: %s: not a key: %s%ld bytes, not %d\n",
+                    who, path, n > HAL_HOST_KEY_BYTES ? "more than " : "",
+                    n > HAL_HOST_KEY_BYTES ? (long)HAL_HOST_KEY_BYTES : (long)n,
+                    HAL_HOST_KEY_BYTES);
+        }
+    } else {
+        memcpy(key, buf, HAL_HOST_KEY_BYTES);
+        r = IT2_OK;
+    }
+    OPENSSL_cleanse(buf, sizeof buf);
+    close(fd);
+    return r;
+}
+
+int hal_host_set_key(const uint8_t *key)
+{
+    EVP_MAC_CTX_free(host_mac_ctx);
+    EVP_MAC_free(host_mac);
+    host_mac_ctx = NULL;
+    host_mac = NULL;
+    if (!key) {
+        return IT2_OK;
+    }
+    char digest[] = "SHA256";
+    OSSL_PARAM params[] = {
+        OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest, 0),
+        OSSL_PARAM_construct_end(),
+    };
+    host_mac = EVP_MAC_fetch(NULL, "HMAC", NULL);
+    host_mac_ctx = host_mac ? EVP_MAC_CTX_new(host_mac) : NULL;
+    if (!host_mac_ctx || !EVP_MAC_init(host_mac_ctx, key, HAL_HOST_KEY_BYTES, params)) {
+        EVP_MAC_CTX_free(host_mac_ctx);
+        EVP_MAC_free(host_mac);
+        host_mac_ctx = NULL;
+        host_mac = NULL;
+        return IT2_E_IO;
+    }
+    return IT2_OK;
+}
+
+/* The tag of the n-byte message in buf: HMAC-SHA-256 of the n - 12 bytes
+ * before its tag field, truncated. */
+static int host_tag(const uint8_t *buf, int n, uint8_t tag[HAL_HOST_TAG_BYTES])
+{
+    uint8_t mac[EVP_MAX_MD_SIZE];
+    size_t len = 0;
+    if (!EVP_MAC_init(host_mac_ctx, NULL, 0, NULL) ||
+        !EVP_MAC_update(host_mac_ctx, buf, (size_t)n - HAL_HOST_TAG_BYTES - 4u) ||
+        !EVP_MAC_final(host_mac_ctx, mac, &len, sizeof mac) || len < HAL_HOST_TAG_BYTES) {
+        return IT2_E_IO;
+    }
+    memcpy(tag, mac, HAL_HOST_TAG_BYTES);
+    return IT2_OK;
+}
+
+/* The tag and the crc are the message's last fields: the tag under our
+ * key (all 0 without one), then the CRC-32 of the n - 4 bytes before the
+ * crc, written big-endian as LCM writes an int32. */
+int hal_host_seal(uint8_t *buf, int n)
+{
+    if (n < 8 + HAL_HOST_TAG_BYTES + 4) {
+        return IT2_E_INVAL;
+    }
+    uint8_t *tag = buf + n - 4 - HAL_HOST_TAG_BYTES;
+    memset(tag, 0, HAL_HOST_TAG_BYTES);
+    if (host_mac_ctx && host_tag(buf, n, tag) < 0) {
+        return IT2_E_IO;
+    }
     uint32_t crc = it2_crc32(0, buf, (size_t)n - 4u);
     buf[n - 4] = (uint8_t)(crc >> 24);
     buf[n - 3] = (uint8_t)(crc >> 16);
     buf[n - 2] = (uint8_t)(crc >> 8);
     buf[n - 1] = (uint8_t)crc;
+    return IT2_OK;
+}
+
+/* 1 when the n-byte message in buf carries our key's tag (always without
+ * a key: --insecure checks none). Compared in constant time. */
+static int host_tag_ok(const uint8_t *buf, int n)
+{
+    uint8_t want[HAL_HOST_TAG_BYTES];
+    if (!host_mac_ctx) {
+        return 1;
+    }
+    return host_tag(buf, n, want) == IT2_OK &&
+           CRYPTO_memcmp(want, buf + n - 4 - HAL_HOST_TAG_BYTES, sizeof want) == 0;
 }
 
 static void hal_from_lcm(const it2nav_sensor_frame_t *m, struct hal_frame *f)
@@ -126,7 +244,9 @@ static int host_encode(it2nav_motor_command_t *m, uint8_t *buf, int cap)
     if (n < 4) {
         return IT2_E_NOMEM;
     }
-    host_seal(buf, n);
+    if (hal_host_seal(buf, n) < 0) {
+        return IT2_E_IO;
+    }
     return n;
 }
 
@@ -216,6 +336,11 @@ static void on_frame(const lcm_recv_buf_t *rbuf, const char *channel, void *user
         host_stats.bad_crc++;
         return;
     }
+    /* Before pairing: an unsigned call is never claimed. */
+    if (!host_tag_ok(rbuf->data, n)) {
+        host_stats.bad_tag++;
+        return;
+    }
     if (!host_ours(&m)) {
         return;
     }
@@ -242,6 +367,10 @@ int hal_init(void)
     if (host_ctl_id == 0) {
         host_ctl_id = host_random_id();
     }
+    if (hal_host_set_key(host_cfg.key) < 0) {
+        fprintf(stderr, "%s: cannot set up HMAC-SHA-256 (OpenSSL)\n", host_cfg.log_prefix);
+        return IT2_E_IO;
+    }
     host_lcm = lcm_create(host_cfg.lcm_url);
     if (!host_lcm) {
         fprintf(stderr, "%s: cannot open LCM at %s (no multicast route? run `make lcm-net`)\n",
@@ -260,13 +389,15 @@ void hal_deinit(void)
         host_lcm = NULL;
     }
     const struct hal_host_stats *s = &host_stats;
-    if (s->corrupt || s->wrong_run || s->bad_crc || s->bad_seq) {
+    if (s->corrupt || s->wrong_run || s->bad_crc || s->bad_tag || s->bad_seq) {
         fprintf(stderr, "%s: dropped sensor frames: %lu undecodable, %lu wrong run id, "
-                "%lu bad CRC, %lu unexpected seq\n", host_cfg.log_prefix,
+                "%lu bad CRC, %lu unexpected seq, %lu bad tag\n", host_cfg.log_prefix,
                 (unsigned long)s->corrupt, (unsigned long)s->wrong_run,
-                (unsigned long)s->bad_crc, (unsigned long)s->bad_seq);
+                (unsigned long)s->bad_crc, (unsigned long)s->bad_seq,
+                (unsigned long)s->bad_tag);
         fflush(stderr);
     }
+    hal_host_set_key(NULL);
 }
 
 /* Drops never end the wait early: the deadline is the simulator's, and a

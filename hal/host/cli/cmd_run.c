@@ -21,17 +21,36 @@ static void run_counters(const struct it2_app *app)
     hal_host_stats(&hs);
     run_app_counters(stderr, app);
     fprintf(stderr, " host_frames=%lu host_repeats=%lu host_stale=%lu host_corrupt=%lu "
-            "host_claims=%lu\n", (unsigned long)hs.frames, (unsigned long)hs.repeats,
-            (unsigned long)hs.stale, (unsigned long)hs.corrupt, (unsigned long)hs.claims);
+            "host_claims=%lu host_bad_tag=%lu\n", (unsigned long)hs.frames,
+            (unsigned long)hs.repeats, (unsigned long)hs.stale, (unsigned long)hs.corrupt,
+            (unsigned long)hs.claims, (unsigned long)hs.bad_tag);
 }
 
 int cmd_run(int argc, char **argv)
 {
     struct run_opts o;
     static struct it2_app app;
-    int r = run_opts_parse(argc, argv, "lcm,params-in,params-out", &o);
+    int r = run_opts_parse(argc, argv, "lcm,params-in,params-out,key-file,insecure", &o);
     if (r != 0) {
         return r > 0 ? 0 : 2;
+    }
+    /* Without a key anyone on the bus can drive the robot: only on request. */
+    static uint8_t key[HAL_HOST_KEY_BYTES];
+    if (o.key_file && o.insecure) {
+        fprintf(stderr, "error: it2nav run: --key-file and --insecure exclude each other\n");
+        return 2;
+    }
+    if (!o.key_file && !o.insecure) {
+        fprintf(stderr, "error: it2nav run: no key: pass --key-file FILE (tools/experiment "
+                "makes one per run) or --insecure\n");
+        return 2;
+    }
+    if (o.key_file && hal_host_read_key(o.key_file, key, "it2nav run") < 0) {
+        return 2;
+    }
+    if (o.insecure) {
+        fprintf(stderr, "it2nav run: --insecure: messages are not authenticated; anyone on "
+                "the bus can drive this run\n");
     }
     if (it2_app_setup(&app, &o.run) < 0) {
         fprintf(stderr, "error: it2nav run: --algo: '%s' is not in this build\n",
@@ -41,7 +60,7 @@ int cmd_run(int argc, char **argv)
     if (o.params_in && run_app_params(&app, o.params_in, 0, "it2nav run") < 0) {
         return 1;
     }
-    struct hal_host_cfg hc = { o.lcm_url, NULL, "it2nav" };
+    struct hal_host_cfg hc = { o.lcm_url, NULL, "it2nav", o.key_file ? key : NULL };
     hal_host_configure(&hc);
     if (hal_init() < 0) {
         return 1;

@@ -24,6 +24,8 @@ static const struct host_opt host_opts[] = {
     { "params-in", "FILE", "start from the parameters in FILE" },
     { "params-out", "FILE", "save the parameters to FILE after the run" },
     { "wire", NULL, "print the MCU's CONFIG payload in hex instead of JSON" },
+    { "key-file", "FILE", "the run's 32-byte key (mode 0600): sign and check every message" },
+    { "insecure", NULL, "no key: unauthenticated messages, anyone on the bus can drive" },
 };
 
 #define N_HOST_OPTS (sizeof host_opts / sizeof host_opts[0])
@@ -119,6 +121,10 @@ static int host_option(const char *name, const char *value, struct run_opts *o)
         o->params_in = value;
     } else if (!strcmp(name, "params-out")) {
         o->params_out = value;
+    } else if (!strcmp(name, "key-file")) {
+        o->key_file = value;
+    } else if (!strcmp(name, "insecure")) {
+        o->insecure = 1;
     } else {
         o->wire = 1;
     }

@@ -1,6 +1,6 @@
 /* The command line of a run, shared by `it2nav run` and `it2nav config`:
  * the firmware's options table (app/it2_options.h) plus the host's own
- * (LCM URL, parameter files). */
+ * (LCM URL, parameter files, the run's key). */
 #ifndef IT2NAV_RUN_OPTIONS_H
 #define IT2NAV_RUN_OPTIONS_H
 
@@ -13,11 +13,13 @@ struct run_opts {
     const char *params_in;    /* start from these parameters */
     const char *params_out;   /* save the parameters here at the end */
     int wire;                 /* `config --wire`: the CONFIG payload in hex */
+    const char *key_file;     /* `run --key-file`: the run's key */
+    int insecure;             /* `run --insecure`: no key */
     struct it2_run_cfg run;   /* what the firmware is given, unchanged */
 };
 
 /* Parse argv (argv[0] the command) into o. `extra` names the host options
- * the command takes, as "lcm,params-in,params-out,wire". Returns 0, 1 after
+ * the command takes, as "lcm,params-in,params-out,wire,key-file,insecure". Returns 0, 1 after
  * --help (usage printed to stdout), or -1 after one error line on stderr
  * naming the option and why. */
 int run_opts_parse(int argc, char **argv, const char *extra, struct run_opts *o);
