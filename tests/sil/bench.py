@@ -35,10 +35,12 @@ def main():
     cmd = motor_command_t()
     cmd.left_mps, cmd.right_mps, cmd.action, cmd.q = -0.3, 0.3, -1, [0.0] * 5
     done = []
-    pairing = lcmwire.Pairing()
+    keys = lcmwire.key_file()            # signed, as every run over LCM is
+    key_path, key = keys.__enter__()
+    pairing = lcmwire.Pairing(key=key)
 
     def on_frame(_channel, data):
-        f = lcmwire.open_msg(sensor_frame_t, data)
+        f = lcmwire.open_msg(sensor_frame_t, data, key)
         verdict = pairing.take(f)
         if verdict == "claim":
             lc.publish("IT2_MOTORS", pairing.claim_for(f, motor_command_t))
@@ -55,7 +57,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out.json")
         t0 = time.monotonic()
-        sim = subprocess.Popen([a.sim, "--map", a.map, "--lcm", url, "--episodes",
+        sim = subprocess.Popen([a.sim, "--map", a.map, "--lcm", url, "--key-file", key_path,
+                                "--episodes",
                                 str(a.episodes), "--max-steps", str(a.max_steps), "--quiet",
                                 "--out", out])
         while sim.poll() is None:
@@ -65,6 +68,7 @@ def main():
             raise SystemExit("it2sim exited with %d" % sim.returncode)
         with open(out) as f:
             r = json.load(f)
+    keys.__exit__(None, None, None)
     steps = sum(e["steps"] for e in r["episodes"]) + r["eval"]["steps"]
     frames = steps + len(r["episodes"]) + 1  # + the step-0 frame of each episode
     print("%d steps (%d frames) in %.2f s: %.0f steps/s, %.0f frames/s"

@@ -29,6 +29,16 @@ LANE = os.path.join(MAPS, "lane.json")
 DEFAULT_MAP = os.path.join(ROOT, "maps", "default.json")
 
 
+def write_key(path, key=None, mode=0o600):
+    """A key file at path (a fresh key unless given), as tools/experiment
+    writes one; returns path."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
+    os.write(fd, os.urandom(lcmwire.KEY_BYTES) if key is None else key)
+    os.close(fd)
+    os.chmod(path, mode)   # past the umask
+    return path
+
+
 def short_run(args=()):
     return ["--episodes", "0", "--max-steps", "3", "--quiet"] + list(args)
 
@@ -80,9 +90,10 @@ def test_commands_of_another_run_or_controller_or_with_a_bad_crc_or_seq_are_drop
     for k in ("wrong_run", "other_controller", "bad_crc", "unexpected_seq"):
         assert d[k] >= answered, d
     assert d["undecodable"] == 0, d
+    assert d["bad_tag"] == 0, d
     line = [l for l in run.stderr.splitlines() if "dropped motor commands" in l]
     assert len(line) == 1 and re.search(r"\d+ bad CRC, \d+ wrong run id, \d+ other controller, "
-                                        r"\d+ unexpected seq", line[0]), run.stderr
+                                        r"\d+ unexpected seq, 0 bad tag", line[0]), run.stderr
 
 
 @case
@@ -182,7 +193,7 @@ def test_frames_of_another_run_with_a_bad_crc_or_an_unexpected_seq_never_reach_t
     assert sim.finish(4) == 0, sim.stderr
     assert "bad sensor frame" not in sim.stderr, sim.stderr
     assert ("it2nav: dropped sensor frames: 2 undecodable, 2 wrong run id, 1 bad CRC, "
-            "3 unexpected seq") in sim.stderr.splitlines(), sim.stderr
+            "3 unexpected seq, 0 bad tag") in sim.stderr.splitlines(), sim.stderr
 
 
 @case
@@ -210,13 +221,15 @@ def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_a
     url = lcm_url(p)
     with tempfile.TemporaryDirectory() as tmp:
         errs = [open(os.path.join(tmp, "ctl%d" % i), "w+") for i in (0, 1)]
-        ctls = [subprocess.Popen([IT2NAV, "run", "--lcm", url, "--timeout", "2"],
-                                 stdout=subprocess.DEVNULL, stderr=e) for e in errs]
+        key = write_key(os.path.join(tmp, "key"))   # both hold the run's key
+        ctls = [subprocess.Popen([IT2NAV, "run", "--lcm", url, "--key-file", key, "--timeout",
+                                  "2"], stdout=subprocess.DEVNULL, stderr=e) for e in errs]
         # Both must hear the call: one that subscribes after the first claim
         # never sees it, never claims, and the race is not tested.
         wait_listening([c.pid for c in ctls], p)
         out = os.path.join(tmp, "out.json")
-        sim = subprocess.run([IT2SIM, "--map", LANE, "--lcm", url, "--episodes", "2",
+        sim = subprocess.run([IT2SIM, "--map", LANE, "--lcm", url, "--key-file", key,
+                              "--episodes", "2",
                               "--max-steps", "20", "--quiet", "--out", out],
                              capture_output=True, text=True, timeout=30)
         rcs = sorted(c.wait(timeout=10) for c in ctls)
@@ -229,7 +242,7 @@ def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_a
         assert re.search(r"dropped sensor frames: 0 undecodable, [1-9]\d* wrong run id", loser), loser
         # It claimed too, and lost. (The simulator counts the losing claim
         # only if it arrives before the run is over: not asserted.)
-        assert re.search(r" frames=0 .* host_claims=1\n", loser), loser
+        assert re.search(r" frames=0 .* host_claims=1 ", loser), loser
         r = json.load(open(out))
         assert r["complete"] is True, r
 
@@ -276,9 +289,9 @@ def same_run(a, b, what):
 
 def controller_drops(stderr):
     m = re.search(r"it2nav: dropped sensor frames: (\d+) undecodable, (\d+) wrong run id, "
-                  r"(\d+) bad CRC, (\d+) unexpected seq", stderr)
+                  r"(\d+) bad CRC, (\d+) unexpected seq, (\d+) bad tag", stderr)
     assert m, "no drop line of the controller: %s" % stderr
-    return dict(zip(("undecodable", "wrong_run", "bad_crc", "unexpected_seq"),
+    return dict(zip(("undecodable", "wrong_run", "bad_crc", "unexpected_seq", "bad_tag"),
                     map(int, m.groups())))
 
 
@@ -307,8 +320,13 @@ def test_a_hostile_publisher_on_the_bus_changes_nothing_and_every_drop_is_counte
         ctl = controller_drops(p.stderr)
         with open(os.path.join(noisy, "sim.json")) as f:
             sim = json.load(f)["dropped"]
+        # It has no key: every copy it made whole again (ids or seq changed,
+        # the CRC recomputed) fails its tag before any other rule sees it.
         for side, d in (("controller", ctl), ("simulator", sim)):
-            assert all(v > 0 for v in d.values()), "%s dropped %s" % (side, d)
+            assert all(d[k] > 0 for k in ("undecodable", "bad_crc", "bad_tag")), \
+                "%s dropped %s" % (side, d)
+            assert d["wrong_run"] == 0, "%s dropped %s" % (side, d)
+        assert sim["other_controller"] == sim["unexpected_seq"] == 0, sim
         print("(hostile: %d messages sent, %.1f s; controller dropped %s; simulator dropped %s)"
               % (sum(sent.values()), wall, ctl, sim))
 

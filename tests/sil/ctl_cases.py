@@ -24,26 +24,36 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 class ScriptedSim:
     """Plays the simulator's side of the lockstep against a real controller:
     its own run id, the pairing (the first frame calls for a controller and
-    the first claim wins) and the CRC, as it2sim does."""
+    the first claim wins), the run's key (a 0600 file handed to it2nav run
+    --key-file, as tools/experiment does; key=False: --insecure), the tag
+    and the CRC, as it2sim does."""
 
-    def __init__(self, args=()):
+    def __init__(self, args=(), key=True):
         self.url = lcm_url(port())
         self.lc = lcm.LCM(self.url)
         self.answers = []                   # (motor_command_t, raw bytes), claims left out
         self.claims = []
-        self.rejected = []                  # bytes failing their size or CRC
+        self.rejected = []                  # bytes failing their size, CRC or tag
         self.run_id = lcmwire.new_id()
         self.ctl_id = 0                     # the controller the run is paired with
         self.lc.subscribe("IT2_MOTORS", self._on_cmd)
         self.tmp = tempfile.TemporaryDirectory()
         self.err_path = os.path.join(self.tmp.name, "stderr")
         self.err = open(self.err_path, "w+")
-        self.proc = subprocess.Popen([IT2NAV, "run", "--lcm", self.url] + list(args),
+        self.key, auth = None, ["--insecure"]
+        if key:
+            self.key = os.urandom(lcmwire.KEY_BYTES)
+            key_path = os.path.join(self.tmp.name, "key")
+            fd = os.open(key_path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+            os.write(fd, self.key)
+            os.close(fd)
+            auth = ["--key-file", key_path]
+        self.proc = subprocess.Popen([IT2NAV, "run", "--lcm", self.url] + auth + list(args),
                                      stdout=subprocess.DEVNULL, stderr=self.err)
 
     def _on_cmd(self, _channel, data):
         try:
-            cmd = lcmwire.open_msg(motor_command_t, data)
+            cmd = lcmwire.open_msg(motor_command_t, data, self.key)
         except lcmwire.Dropped:
             self.rejected.append(bytes(data))
             return
@@ -54,11 +64,12 @@ class ScriptedSim:
             return
         self.answers.append((cmd, bytes(data)))
 
-    def seal(self, frame, run_id=None, ctl_id=None):
-        """frame's bytes as this simulator sends them."""
+    def seal(self, frame, run_id=None, ctl_id=None, unsigned=False):
+        """frame's bytes as this simulator sends them (unsigned: as a forger
+        without the key would, the ids and the CRC right, no tag)."""
         frame.run_id = self.run_id if run_id is None else run_id
         frame.ctl_id = self.ctl_id if ctl_id is None else ctl_id
-        return lcmwire.seal(frame)
+        return lcmwire.seal(frame, None if unsigned else self.key)
 
     def publish(self, frame, **ids):
         self.lc.publish("IT2_SENSORS", self.seal(frame, **ids))
@@ -236,7 +247,8 @@ def test_saved_parameters_reload_and_a_corrupt_file_is_refused():
         bad = bytearray(blob)
         bad[100] ^= 0x40
         open(params, "wb").write(bad)
-        p = subprocess.run([IT2NAV, "run", "--params-in", params, "--timeout", "0.5"],
+        p = subprocess.run([IT2NAV, "run", "--insecure", "--params-in", params, "--timeout",
+                            "0.5"],
                            capture_output=True, text=True, timeout=10)
         assert p.returncode == 1, (p.returncode, p.stderr)
         assert "%s: cannot load parameters (corrupt data)" % params in p.stderr, p.stderr

@@ -11,8 +11,14 @@ publishes a damaged copy, the kind of damage taking turns:
   seq_ahead   seq + 2^29 (CRC recomputed): the forged frame of the issue
 
 and, with each, 0 to 200 random bytes on one of the four channels in turn.
+It has no key: what it recomputes carries no tag (all 0), so a keyed run
+counts those as bad_tag.
 
-  hostile.py --lcm URL [--stats FILE] [--seed N]
+--replay instead publishes, for every genuine message it hears on any of
+the four channels, the run's own message heard --lag messages earlier on
+that channel, byte for byte: signed with the run's key, and stale.
+
+  hostile.py --lcm URL [--stats FILE] [--seed N] [--replay [--lag K]]
 
 Prints "hostile: ready" once subscribed; runs until SIGTERM or SIGINT, then
 writes what it published (by kind and channel) to --stats as JSON.
@@ -97,13 +103,44 @@ class Hostile:
         self.turn += 1
 
 
+class Replayer:
+    """Republishes the run's own messages, late and unchanged."""
+
+    def __init__(self, url, lag):
+        self.lc = lcm.LCM(url)
+        self.lag = lag
+        self.run_id = None
+        self.heard = 0
+        self.past = {ch: collections.deque() for ch in ALL_CHANNELS}
+        self.replayed = set()         # what we published: not heard as genuine
+        self.sent = collections.Counter()
+        for ch in ALL_CHANNELS:
+            self.lc.subscribe(ch, self.on_message).set_queue_capacity(10000)
+
+    def on_message(self, channel, data):
+        data = bytes(data)
+        if data in self.replayed:
+            return
+        self.heard += 1
+        past = self.past[channel]
+        past.append(data)
+        if len(past) > self.lag:
+            old = past.popleft()
+            self.replayed.add(old)
+            self.lc.publish(channel, old)
+            self.sent["replay " + channel] += 1
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--lcm", required=True)
     p.add_argument("--stats")
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--replay", action="store_true",
+                   help="republish the run's own messages, --lag messages late")
+    p.add_argument("--lag", type=int, default=3)
     a = p.parse_args()
-    h = Hostile(a.lcm, a.seed)
+    h = Replayer(a.lcm, a.lag) if a.replay else Hostile(a.lcm, a.seed)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))

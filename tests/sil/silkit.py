@@ -3,8 +3,11 @@ LCM, and plain-Python geometry of map files to check its answers against.
 
 The controller behaves like the real one: it claims the run (the frame
 that calls for a controller), answers every frame once with a motor command
-of the same seq carrying the run id, its own ctl_id and the CRC, answers a
-repeated seq with its cached command, and expects no answer to a done frame.
+of the same seq carrying the run id, its own ctl_id, the tag and the CRC,
+answers a repeated seq with its cached command, and expects no answer to a
+done frame. The run is keyed as tools/experiment keys one: a fresh 32-byte
+key in a 0600 file handed to it2sim --key-file; the kit signs with it and
+drops what it did not sign (run_sim(key=False): it2sim --insecure).
 """
 import json
 import math
@@ -100,9 +103,10 @@ class Cmd:
     with its CRC off by one bit."""
 
     def __init__(self, left=0.0, right=0.0, reward=0.0, seq=None, run_id=None, ctl_id=None,
-                 bad_crc=False):
+                 bad_crc=False, unsigned=False):
         self.left, self.right, self.reward, self.seq = left, right, reward, seq
         self.run_id, self.ctl_id, self.bad_crc = run_id, ctl_id, bad_crc
+        self.unsigned = unsigned   # no tag (all 0), the CRC right: a forger without the key
 
 
 class Run:
@@ -112,7 +116,7 @@ class Run:
         self.frames = []       # every sensor_frame_t addressed to us, repeats included
         self.raw_frames = []   # their bytes
         self.calls = []        # frames that called for a controller (we claimed them)
-        self.rejected = []     # (channel, bytes) of messages failing their size or CRC
+        self.rejected = []     # (channel, bytes) of messages failing their size, CRC or tag
         self.ctl_id = None     # our controller id
         self.poses = []
         self.events = []
@@ -122,6 +126,7 @@ class Run:
         self.out = None        # parsed --out, when asked for
         self.out_bytes = None
         self.elapsed = 0.0
+        self.key = None        # the run's key (None: --insecure)
 
     def unique_frames(self):
         seen, out = set(), []
@@ -138,19 +143,30 @@ class Run:
         return [f for f in self.unique_frames() if f.episode == episode and not f.done]
 
 
-def run_sim(map_path, port, policy=None, args=(), out=False, timeout=30.0, extra=None):
+def run_sim(map_path, port, policy=None, args=(), out=False, timeout=30.0, extra=None,
+            key=True):
     """Runs it2sim on map_path with a scripted controller.
 
     policy(frame) -> Cmd, a list of Cmd (all published), or None (no answer
     this time; asked again when the frame is repeated). Default: stop.
     extra(lc, frame) is called before the answer, e.g. to publish noise.
+    key: True, a run keyed as tools/experiment keys one; False, it2sim
+    --insecure (the kit then signs nothing and checks no tag).
     """
+    with lcmwire.key_file() as (key_path, run_key):
+        if not key:
+            key_path = run_key = None
+        return _run_sim(map_path, port, policy, args, out, timeout, extra, key_path, run_key)
+
+
+def _run_sim(map_path, port, policy, args, out, timeout, extra, key_path, key):
     policy = policy or (lambda f: Cmd())
     url = lcm_url(port)
     lc = lcm.LCM(url)
     run = Run()
+    run.key = key
     answered = {}
-    pairing = lcmwire.Pairing()
+    pairing = lcmwire.Pairing(key=key)
     run.ctl_id = pairing.ctl_id
 
     def publish(cmd, frame):
@@ -166,14 +182,16 @@ def run_sim(map_path, port, policy=None, args=(), out=False, timeout=30.0, extra
         if cmd.run_id is not None or cmd.ctl_id is not None:
             m.run_id = pairing.run_id if cmd.run_id is None else cmd.run_id
             m.ctl_id = pairing.ctl_id if cmd.ctl_id is None else cmd.ctl_id
-            data = lcmwire.seal(m)
+            data = lcmwire.seal(m, key)
+        if cmd.unsigned:
+            data = lcmwire.reseal(data)
         if cmd.bad_crc:
             data = data[:-1] + bytes([data[-1] ^ 1])
         lc.publish("IT2_MOTORS", data)
 
     def checked(cls, channel, data):
         try:
-            return lcmwire.open_msg(cls, data)
+            return lcmwire.open_msg(cls, data, key)
         except lcmwire.Dropped:
             run.rejected.append((channel, bytes(data)))
             return None
@@ -220,7 +238,9 @@ def run_sim(map_path, port, policy=None, args=(), out=False, timeout=30.0, extra
 
     with tempfile.TemporaryDirectory() as tmp:
         out_path = os.path.join(tmp, "out.json")
-        cmd = [IT2SIM, "--map", map_path, "--lcm", url] + list(args)
+        cmd = [IT2SIM, "--map", map_path, "--lcm", url]
+        cmd += ["--key-file", key_path] if key_path else ["--insecure"]
+        cmd += list(args)
         if out:
             cmd += ["--out", out_path]
         so = open(os.path.join(tmp, "stdout"), "w+")
