@@ -542,6 +542,7 @@ import input_cases  # noqa: E402,F401  (registers its cases)
 import bus_cases  # noqa: E402,F401  (the shared bus: run id, CRC, hostile publisher)
 import uncertainty_cases  # noqa: E402,F401  (--dropout, --actuator-noise beside --noise)
 import select_cases  # noqa: E402,F401  (periodic evaluations, policy selection)
+import auth_cases  # noqa: E402,F401  (message authentication: forgers, replays, the key)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
