@@ -24,6 +24,9 @@ BENCH_HOST_SRCS := tests/bench/bench_host.c tests/bench/bench_km.c \
 # The loop-rate rows: a bare LCM ping-pong (tests/bench/lcm_pingpong.c),
 # it2sim against a trivial responder, the closed loop (bench_loop.py).
 BENCH_PINGPONG := $(BENCH_DIR)/lcm_pingpong
+# The cost of the messages' tags (tests/bench/bench_tag.c: hal/host's
+# hal_host_seal, as it2nav links it): always run, it needs no bus.
+BENCH_TAG := $(BENCH_DIR)/bench_tag
 BENCH_LOOP_DEPS := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_PINGPONG) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) lcm-net \
                    $(HOST)/it2inproc $(BENCH_DIR)/bench_inproc $(GYM_STAMP) $(ENV_LIB))
 BENCH_LOOP_JSON := $(if $(filter 1,$(BENCH_SIM)),$(BENCH_DIR)/loop.json)
@@ -47,6 +50,12 @@ $(BENCH_INPROC): tests/bench/bench_inproc.c tests/bench/bench_util.c $(BENCH_HDR
 	@mkdir -p $(@D)
 	$(CC) $(HOST_C99_CFLAGS) $(FW_INC) -Ihal/inproc -Isim/include tests/bench/bench_inproc.c \
 	  tests/bench/bench_util.c $(BENCH_INPROC_OBJS) $(SIM_LIB) $(FW_LIB) $(SIM_LIB_LIBS) -o $@
+
+$(BENCH_TAG): tests/bench/bench_tag.c tests/bench/bench_util.c $(BENCH_HDR) $(HOSTHAL_OBJS) \
+              $(LCM_C_OBJS) $(FW_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(HOSTHAL_CFLAGS) tests/bench/bench_tag.c tests/bench/bench_util.c $(HOSTHAL_OBJS) \
+	  $(LCM_C_OBJS) $(FW_LIB) $(LCM_LIBS) $(HOSTHAL_LIBS) -lm -o $@
 
 $(BENCH_PINGPONG): tests/bench/lcm_pingpong.c $(LCM_STAMP)
 	@mkdir -p $(@D)
@@ -89,7 +98,7 @@ $(foreach n,$(BENCH_SETS),$(eval $(call BENCH_SETS_VARIANT,$(n))))
 
 .PHONY: bench bench-build bench-py
 bench-py: $(PYIT2FLS_STAMP) ## PyIT2FLS (the bench's Python KM) into build/venv
-bench-build: $(BENCH_HOST) $(BENCH_RULES_BINS) $(PYIT2FLS_STAMP) $(BENCH_LOOP_DEPS)
+bench-build: $(BENCH_HOST) $(BENCH_RULES_BINS) $(PYIT2FLS_STAMP) $(BENCH_TAG) $(BENCH_LOOP_DEPS)
 
 bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's step, the scaling, the loop rates; build/bench/bench.json
 	@load="$$(cat /proc/loadavg 2>/dev/null)"; \
@@ -100,6 +109,7 @@ bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's
 	done && \
 	$(VENV_PY) tests/bench/bench_pyit2fls.py --cases $(BENCH_DIR)/km_cases.txt --reps $(BENCH_REPS) \
 	  --json $(BENCH_DIR)/pyit2fls.json && \
+	$(BENCH_TAG) --reps $(BENCH_REPS) --json $(BENCH_DIR)/tag.json && \
 	$(if $(BENCH_LOOP_JSON),PYTHONPATH=$(LCM_PY_DIR) $(VENV_PY) tests/bench/bench_loop.py \
 	  --pingpong $(BENCH_PINGPONG) --sim $(SIM) --json $(BENCH_LOOP_JSON) --reps 5 --episodes 50 && \
 	  $(BENCH_INPROC) --map maps/default.json --episodes 50 --reps 5 --json $(BENCH_INPROC_JSON) && \
@@ -109,7 +119,8 @@ bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's
 	    $(if $(filter 1,$(BENCH_SWEEP)),,--no-sweep) &&) \
 	$(VENV_PY) tests/bench/bench_report.py --out $(BENCH_DIR)/bench.json --bench-bin $(BENCH_HOST) \
 	  --load-before "$$load" $(BENCH_DIR)/host.json $(BENCH_SETS:%=$(BENCH_DIR)/sets%/rules.json) \
-	  $(BENCH_DIR)/pyit2fls.json $(BENCH_LOOP_JSON) $(BENCH_INPROC_JSON) $(BENCH_GYM_JSON) \
+	  $(BENCH_DIR)/pyit2fls.json $(BENCH_DIR)/tag.json $(BENCH_LOOP_JSON) $(BENCH_INPROC_JSON) \
+	  $(BENCH_GYM_JSON) \
 	  $(BENCH_SYSTEM_JSON)
 
 $(PYIT2FLS_STAMP): $(LCM_STAMP)

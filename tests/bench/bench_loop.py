@@ -38,11 +38,9 @@ from paper.stats import quantiles  # noqa: E402
 def sizes():
     """Encoded sizes of a sensor frame and a motor command (fields zero)."""
     try:
+        from common import lcmwire
         from it2nav import motor_command_t, sensor_frame_t
-        f, c = sensor_frame_t(), motor_command_t()
-        f.ranges_m = [0.0] * len(f.ranges_m) if hasattr(f, "ranges_m") and f.ranges_m else [0.0] * 15
-        c.q = [0.0] * len(c.q) if c.q else [0.0] * 5
-        return len(f.encode()), len(c.encode())
+        return lcmwire.size_of(sensor_frame_t), lcmwire.size_of(motor_command_t)
     except Exception:  # noqa: BLE001  (sizes are a detail of the row)
         return 128, 64
 

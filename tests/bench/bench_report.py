@@ -330,6 +330,25 @@ def main():
             p("  %4d beams %7.1f ns [%6.1f, %6.1f]" % (r["n"], r["median"], r["min"], r["max"]))
         p("  fit ns = %.3g * beams^%.3f; linear %.1f ns + %.3f ns per beam" % (c, b, a0, a1))
 
+    auth = {r["name"]: r for r in rows if r["section"] == "auth"}
+    if auth:
+        p("")
+        p("message authentication, one %d-byte frame (bench_tag: hal/host's hal_host_seal), "
+          "ns (median [min, max])" % auth["seal_tag_and_crc"]["bytes"])
+        for k, what in (("seal_tag_and_crc", "tag (HMAC-SHA-256) and CRC"),
+                        ("seal_crc_only", "CRC alone (--insecure)")):
+            r = auth.get(k)
+            if r:
+                p("  %-42s %8.0f [%6.0f, %6.0f]" % (what, r["median"], r["min"], r["max"]))
+        tag, crc = auth.get("seal_tag_and_crc"), auth.get("seal_crc_only")
+        if tag and crc:
+            # Five tags made or checked per control step (docs/reliability.md).
+            v = 5 * (tag["median"] - crc["median"]) / 1000.0
+            p("  five tags per control step: %.1f us" % v)
+            res["ratios"].append({"n": 0, "name": "auth_tags_per_step_us", "median": v,
+                                  "min": 5 * (tag["min"] - crc["max"]) / 1000.0,
+                                  "max": 5 * (tag["max"] - crc["min"]) / 1000.0})
+
     loops = {r["name"]: r for r in rows if r["section"] == "loop"}
     if loops:
         p("")
