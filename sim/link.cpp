@@ -59,7 +59,7 @@ bool read_key_file(const std::string& path, Key* key, std::string* err)
     }
     struct stat st {};
     uint8_t buf[kKeyBytes + 1];
-    ssize_t n = -1;
+    ssize_t n;
     bool ok = false;
     if (fstat(fd, &st) != 0) {
         *err = path + ": " + std::strerror(errno);

@@ -116,7 +116,7 @@ int hal_host_read_key(const char *path, uint8_t key[HAL_HOST_KEY_BYTES], const c
     struct stat st;
     int r = IT2_E_INVAL;
     uint8_t buf[HAL_HOST_KEY_BYTES + 1];
-    ssize_t n = -1;
+    ssize_t n;
     if (fstat(fd, &st) != 0) {
         fprintf(stderr, "error: %s: --key-file: %s: %s\n", who, path, strerror(errno));
     } else if (!S_ISREG(st.st_mode)) {

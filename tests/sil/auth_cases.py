@@ -91,9 +91,9 @@ def test_a_forger_that_claims_first_and_commands_drives_nothing_and_every_forger
         d = sim["dropped"]
         forged = sent["claim"] + sent["command"]
         # Each forgery that reached the simulator fails its tag and nothing
-        # else (UDP may lose some on a loaded machine, and the ones answering
-        # the last frame come after it stopped listening).
-        assert 0.9 * forged <= d["bad_tag"] <= forged, (d, sent)
+        # else: every claim (all sent before the run paired), the commands
+        # but those a forger lagging on a loaded machine sends after the run.
+        assert sent["claim"] + min(100, sent["command"]) <= d["bad_tag"] <= forged, (d, sent)
         assert {k: v for k, v in d.items() if k != "bad_tag"} == dict.fromkeys(
             ("undecodable", "bad_crc", "wrong_run", "other_controller", "unexpected_seq"), 0), d
 
@@ -167,8 +167,10 @@ def test_a_forger_of_frames_on_a_real_run_changes_nothing_and_the_controller_cou
         assert p.returncode == 0, p.stderr
         same_run(result(os.path.join(tmp, "run")), quiet, "forged frames")
         d = controller_drops(p.stderr)
-        # Each forgery that reached it: UDP may lose some on a loaded machine.
-        assert 0.9 * sent["frame"] <= d["bad_tag"] <= sent["frame"], (d, sent)
+        # Every forgery that reached it while it ran, and nothing else: a
+        # forger lagging on a loaded machine sends some after the run.
+        assert min(100, sent["frame"]) <= d["bad_tag"] <= sent["frame"], (d, sent)
+        assert d["undecodable"] == d["wrong_run"] == d["bad_crc"] == 0, d
         assert d["unexpected_seq"] <= 3, d   # a resend overtaken, at most
 
 

@@ -271,7 +271,7 @@ def test_short_training_run_writes_a_valid_result():
         assert list(r) == ["map", "algo", "seed", "noise", "episodes",
                            "first_goal_episode", "eval", "complete", "evals",
                            "greedy_goal_episode", "config", "map_sha256",
-                           "config_id", "version", "transport"], list(r)
+                           "config_id", "version", "transport", "authenticated"], list(r)
         assert r["complete"] is True
         assert r["algo"] == "it2fnn-q" and r["seed"] == 4 and r["noise"] == 0.05
         assert [e["index"] for e in r["episodes"]] == [0, 1, 2]
