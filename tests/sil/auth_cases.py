@@ -285,20 +285,22 @@ def test_a_program_without_key_file_or_insecure_refuses_to_start():
 
 @case
 def test_a_key_file_group_or_others_may_read_is_refused():
+    url = lcm_url(port())    # refused before either opens it
     with tempfile.TemporaryDirectory() as tmp:
         for mode in (0o640, 0o604, 0o660):
             key = write_key(os.path.join(tmp, "key%o" % mode), mode=mode)
-            for name, argv in programs(lcm_url(port())):
+            for name, argv in programs(url):
                 err = refused(argv + ["--key-file", key])
                 assert "readable by others (mode %03o)" % mode in err, (name, err)
 
 
 @case
 def test_a_key_file_not_of_exactly_32_bytes_is_refused():
+    url = lcm_url(port())    # refused before either opens it
     with tempfile.TemporaryDirectory() as tmp:
         for n, said in ((0, "0 bytes"), (31, "31 bytes"), (33, "more than 32 bytes")):
             key = write_key(os.path.join(tmp, "key%d" % n), key=os.urandom(n))
-            for name, argv in programs(lcm_url(port())):
+            for name, argv in programs(url):
                 err = refused(argv + ["--key-file", key])
                 assert "not a key: %s, not 32" % said in err, (name, n, err)
 
