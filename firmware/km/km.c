@@ -65,6 +65,7 @@ struct km_view {
     size_t n;
     float err_a;    /* bound on the rounding error of a running a */
     float err_b;    /* bound on the rounding error of a running b */
+    float ref;      /* the consequents are read as c - ref (km_ref) */
 };
 
 /* A vertex of the firing box and its sums. */
@@ -99,6 +100,14 @@ KM_HOT size_t km_rule(const struct km_view *v, size_t p)
     return v->ord[(ptrdiff_t)p * v->step];
 }
 
+/* Consequent of rule i as the view sees it: shifted by ref (an exact
+ * subtraction, km_ref) and signed. With ref the constant 0 of the
+ * unshifted copies, c - 0 is c for every float and folds away. */
+KM_HOT float km_cv(const struct km_view *v, size_t i)
+{
+    return v->sgn * (v->c[i] - v->ref);
+}
+
 /* a and b of the vertex with switch point k, summed afresh. */
 KM_COLD void km_sums_at(struct km_view view, size_t k, float *a, float *b)
 {
@@ -109,7 +118,7 @@ KM_COLD void km_sums_at(struct km_view view, size_t k, float *a, float *b)
     for (size_t p = 0; p < v->n; p++) {
         size_t i = km_rule(v, p);
         float f = p < k ? v->hi[i] : v->lo[i];
-        sa += v->sgn * v->c[i] * f;
+        sa += km_cv(v, i) * f;
         sb += f;
     }
     *a = sa;
@@ -127,7 +136,7 @@ KM_COLD int km_gap_sign(struct km_view view, size_t k, float cs)
     for (size_t p = 0; p < v->n; p++) {
         size_t i = km_rule(v, p);
         float f = p < k ? v->hi[i] : v->lo[i];
-        g += f * (v->sgn * v->c[i] - cs);
+        g += f * (km_cv(v, i) - cs);
     }
     return (g > 0.0f) - (g < 0.0f);
 }
@@ -160,7 +169,7 @@ KM_HOT void km_walk_to(const struct km_view *v, struct km_state *s,
     for (size_t k = s->k; k < k0; k++) {
         size_t i = km_rule(v, k);
         float d = v->hi[i] - v->lo[i];
-        a += v->sgn * v->c[i] * d;
+        a += km_cv(v, i) * d;
         b += d;
     }
     s->a = a;
@@ -180,7 +189,7 @@ KM_HOT void km_walk_up(const struct km_view *v, struct km_state *s, float y)
 
     while (k < v->n) {
         size_t i = km_rule(v, k);
-        float ck = v->sgn * v->c[i];
+        float ck = km_cv(v, i);
         float d;
         if (!(ck < y)) {
             break;
@@ -231,7 +240,7 @@ KM_HOT int km_walk_down(const struct km_view *v, struct km_state *s,
 
     while (k > kmin) {
         size_t i = km_rule(v, k - 1);
-        float ck = v->sgn * v->c[i];
+        float ck = km_cv(v, i);
         float d = v->hi[i] - v->lo[i];
         float a1 = a - ck * d;
         float b1 = b - d;
@@ -289,7 +298,11 @@ KM_HOT int km_iterate(const struct km_view *v, struct km_state *s,
  * the centroid no longer exceeds the next consequent. Each test is taken
  * on the vertex where the rule in question takes lo, and the sums only
  * grow, so no test is ill-conditioned. Bounded by n. The hot loop of the
- * default algorithm, so written out on locals. */
+ * default algorithm, so written out on locals. A vertex without firing
+ * has no centroid to test: the first loop crosses them (only a box with
+ * every lo zero has any). Once b > 0 it stays so (d = hi - lo >= 0, and
+ * the sums were checked finite), so the second loop, where nearly every
+ * call spends its time, need not test it again. */
 KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y)
 {
     const km_idx_t *q = v->ord;
@@ -297,11 +310,17 @@ KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y)
     float b = s->b;
     size_t k = 0;
 
+    for (; k < v->n && !(b > 0.0f); k++, q += v->step) {
+        size_t i = *q;
+        float d = v->hi[i] - v->lo[i];
+        a += km_cv(v, i) * d;
+        b += d;
+    }
     for (; k < v->n; k++, q += v->step) {
         size_t i = *q;
-        float ck = v->sgn * v->c[i];
+        float ck = km_cv(v, i);
         float d;
-        if (b > 0.0f && a <= ck * b) {
+        if (a <= ck * b) {
             break;
         }
         d = v->hi[i] - v->lo[i];
@@ -326,7 +345,7 @@ KM_HOT int km_two(const struct km_view *v, enum km_algo algo, float a0,
                   float sl0, float y0, float *y)
 {
     size_t i0 = km_rule(v, 0), i1 = km_rule(v, 1);
-    float c0 = v->sgn * v->c[i0], c1 = v->sgn * v->c[i1];
+    float c0 = km_cv(v, i0), c1 = km_cv(v, i1);
     float d0, a, b, peak, yk, a1, b1, gap, err;
 
     if (!(sl0 > 0.0f) ||
@@ -383,62 +402,37 @@ KM_HOT int km_side(const struct km_view *v, enum km_algo algo, float a0,
     return err;
 }
 
-/* EIASC needs only the all-lo vertex and the NOFIRE test. Two interleaved
- * partial sums halve the add latency chain of this pass, the one part of
- * every call that touches all n rules. */
-KM_HOT void km_sum_lo(const float *c, const float *lo, const float *hi,
-                      size_t n, struct km_sums *t)
-{
-    float slc0 = 0.0f, sl0 = 0.0f, sh0 = 0.0f;
-    float slc1 = 0.0f, sl1 = 0.0f, sh1 = 0.0f;
-    size_t i = 0;
-
-    for (; i + 1 < n; i += 2) {
-        slc0 += lo[i] * c[i];
-        sl0 += lo[i];
-        sh0 += hi[i];
-        slc1 += lo[i + 1] * c[i + 1];
-        sl1 += lo[i + 1];
-        sh1 += hi[i + 1];
-    }
-    if (i < n) {
-        slc0 += lo[i] * c[i];
-        sl0 += lo[i];
-        sh0 += hi[i];
-    }
-    t->slc = slc0 + slc1;
-    t->sl = sl0 + sl1;
-    t->sh = sh0 + sh1;
-    t->shc = 0.0f;
-    t->shac = 0.0f;
-}
-
-/* KM and EKM also start from the midpoint and bound their rounding. */
-KM_HOT void km_sum_all(const float *c, const float *lo, const float *hi,
-                       size_t n, struct km_sums *t)
+/* KM and EKM start from the midpoint and bound their rounding: every
+ * whole-box sum, of the consequents read as c - ref (km_ref; ref is the
+ * constant 0 unless shifted, and c - 0 folds to c). Two interleaved
+ * partial sums halve the add latency chain of this pass. */
+KM_HOT void km_sum_all(const float *c, float ref, const float *lo,
+                       const float *hi, size_t n, struct km_sums *t)
 {
     float slc0 = 0.0f, sl0 = 0.0f, shc0 = 0.0f, sh0 = 0.0f, sa0 = 0.0f;
     float slc1 = 0.0f, sl1 = 0.0f, shc1 = 0.0f, sh1 = 0.0f, sa1 = 0.0f;
     size_t i = 0;
 
     for (; i + 1 < n; i += 2) {
-        slc0 += lo[i] * c[i];
+        float c0 = c[i] - ref, c1 = c[i + 1] - ref;
+        slc0 += lo[i] * c0;
         sl0 += lo[i];
-        shc0 += hi[i] * c[i];
+        shc0 += hi[i] * c0;
         sh0 += hi[i];
-        sa0 += hi[i] * km_abs(c[i]);
-        slc1 += lo[i + 1] * c[i + 1];
+        sa0 += hi[i] * km_abs(c0);
+        slc1 += lo[i + 1] * c1;
         sl1 += lo[i + 1];
-        shc1 += hi[i + 1] * c[i + 1];
+        shc1 += hi[i + 1] * c1;
         sh1 += hi[i + 1];
-        sa1 += hi[i + 1] * km_abs(c[i + 1]);
+        sa1 += hi[i + 1] * km_abs(c1);
     }
     if (i < n) {
-        slc0 += lo[i] * c[i];
+        float c0 = c[i] - ref;
+        slc0 += lo[i] * c0;
         sl0 += lo[i];
-        shc0 += hi[i] * c[i];
+        shc0 += hi[i] * c0;
         sh0 += hi[i];
-        sa0 += hi[i] * km_abs(c[i]);
+        sa0 += hi[i] * km_abs(c0);
     }
     t->slc = slc0 + slc1;
     t->sl = sl0 + sl1;
@@ -461,9 +455,9 @@ KM_HOT int km_sums_finite(const struct km_sums *t)
 KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
                   const float *hi, const km_idx_t *order, size_t n,
                   const struct km_sums *t, float err_a, float err_b,
-                  float y0, int mirror, float *y, size_t *k)
+                  float y0, float ref, int mirror, float *y, size_t *k)
 {
-    struct km_view v = { c, lo, hi, order, 1, 1.0f, n, err_a, err_b };
+    struct km_view v = { c, lo, hi, order, 1, 1.0f, n, err_a, err_b, ref };
     /* EKM's starting points: n / 2.4 for the left end, n / 1.7 for the
      * right end, rounded; the mirror counts from the other end. */
     size_t k_ekm = (5u * n + 6u) / 12u;
@@ -486,10 +480,12 @@ KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
     return err;
 }
 
-/* km_interval from the whole-box sums t, past the pass that formed them. */
+/* km_interval from the whole-box sums t, past the pass that formed them,
+ * of the consequents read as c - ref; ref is added back to both ends. */
 KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
                      const float *hi, const km_idx_t *order, size_t n,
-                     const struct km_sums *t, struct km_result *out)
+                     const struct km_sums *t, float ref,
+                     struct km_result *out)
 {
     float yl, yr, tol, err_a, err_b, y0;
     size_t l, r;
@@ -509,13 +505,13 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
     err_a = tol * t->shac;
     err_b = tol * t->sh;
     y0 = algo == KM_ALGO_KM ? (t->slc + t->shc) / (t->sl + t->sh) : 0.0f;
-    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0, &yl,
-                 &l);
+    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref, 0,
+                 &yl, &l);
     if (err < 0) {
         return err;
     }
-    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 1, &yr,
-                 &r);
+    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref, 1,
+                 &yr, &r);
     if (err < 0) {
         return err;
     }
@@ -532,6 +528,15 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
             return IT2_E_RANGE;
         }
         yr = yl;
+    }
+    /* Shifted back: one rounding each, monotone, so y_l <= y_r stays. Not
+     * when unshifted, where y + 0 would turn a -0 end into +0. */
+    if (ref != 0.0f) {
+        yl += ref;
+        yr += ref;
+        if (!km_finite(yl) || !km_finite(yr)) {
+            return IT2_E_RANGE;
+        }
     }
     out->y_l = yl;
     out->y_r = yr;
@@ -554,24 +559,126 @@ KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
            ((unsigned)algo - KM_FIRST_ALGO > (unsigned)KM_ALGO_EIASC - KM_FIRST_ALGO);
 }
 
+/* Clustered consequents are summed relative to a reference c_ref of
+ * theirs, when both ends of the sorted consequents have one sign and lie
+ * within this many floats of each other (the distance of their bit
+ * patterns): then max |c| <= 1.29 min |c|, and c - c_ref keeps the terms
+ * of the sums at the size of the spread. Otherwise the spread is at least
+ * 0.133 min |c| (or the signs differ, and max |c| <= the spread), so
+ * unshifted terms are within 8.6 spreads: docs/km.md, "Clustered
+ * consequents". */
+#define KM_SHIFT_ULPS 0x200000u
+
+/* The reference c_ref, or 0 for none: c[order[n / 2]] (a middle one)
+ * when c[order[0]] and c[order[n - 1]] share a sign and are within
+ * KM_SHIFT_ULPS floats. Then every c_i and c_ref are multiples of the
+ * float spacing u at the smaller end, at most 2^22 u apart (the range
+ * spans at most two binades), so c_i - c_ref is a float: the subtraction
+ * is exact, and the shifted problem is an ordinary one with the same order
+ * and ties, to which every decision and bound applies unchanged. The
+ * result moves exactly with c, so only the final y + c_ref rounds. Read
+ * from the bits (two loads, integer tests), since every call pays it. A
+ * NaN or infinity may pass: it reaches a sum, RANGE as unshifted. */
+KM_HOT float km_ref(const float *c, const km_idx_t *order, size_t n)
+{
+    uint32_t u0, u1;
+
+    memcpy(&u0, &c[order[0]], sizeof u0);
+    memcpy(&u1, &c[order[n - 1]], sizeof u1);
+    /* Sign-magnitude bits: same sign, and |u1 - u0| <= KM_SHIFT_ULPS as
+     * one unsigned comparison (the difference wraps for negatives). */
+    if (((u0 ^ u1) & 0x80000000u) != 0u ||
+        u1 - u0 + KM_SHIFT_ULPS > 2u * KM_SHIFT_ULPS) {
+        return 0.0f;
+    }
+    return c[order[n / 2]];
+}
+
+/* sum lo (c - ref) of one row, in km_firing_dots' order and association
+ * (even and odd rules apart, the last of an odd n with the even ones, the
+ * two added last). ref is 0 but on the shifted path (km_shifted). */
+KM_HOT void km_dots_row(const float *c, float ref, const float *lo, size_t n,
+                        float *slc)
+{
+    float even = 0.0f, odd = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        even += lo[i] * (c[i] - ref);
+        odd += lo[i + 1] * (c[i + 1] - ref);
+    }
+    if (i < n) {
+        even += lo[i] * (c[i] - ref);
+    }
+    *slc = even + odd;
+}
+
+/* Any algorithm on consequents clustered far from 0 (ref = km_ref, not
+ * 0): the whole-box sums and the walks of c - ref, the result shifted
+ * back. Out of line and generic in ref: the network's mixed-sign
+ * consequents never come here, and its path keeps no subtraction per
+ * rule. EIASC takes its firing sums from f (km_firing_sums' bits, whichever
+ * entry point), so every entry point gives the same bits here too. */
+KM_COLD int km_shifted(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_firing *f, float ref,
+                       struct km_result *out)
+{
+    struct km_sums t;
+
+    if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
+        km_dots_row(c, ref, lo, n, &t.slc);
+        t.sl = f->sl;
+        t.sh = f->sh;
+        t.shc = 0.0f;
+        t.shac = 0.0f;
+    } else {
+        km_sum_all(c, ref, lo, hi, n, &t);
+    }
+    return km_reduce(algo, c, lo, hi, order, n, &t, ref, out);
+}
+
+/* KM and EKM (and an unknown algo: INVAL), which take no firing sums. */
+static int km_iterative(enum km_algo algo, const float *c, const float *lo,
+                        const float *hi, const km_idx_t *order, size_t n,
+                        struct km_result *out)
+{
+    struct km_sums t;
+    float ref;
+
+    if (!KM_WITH_ITERATIVE || algo == KM_ALGO_EIASC ||
+        km_args_bad(algo, c, lo, hi, order, n, out)) {
+        return IT2_E_INVAL;
+    }
+    ref = km_ref(c, order, n);
+    if (ref != 0.0f) {
+        return km_shifted(algo, c, lo, hi, order, n, NULL, ref, out);
+    }
+    km_sum_all(c, 0.0f, lo, hi, n, &t);
+    return km_reduce(algo, c, lo, hi, order, n, &t, 0.0f, out);
+}
+
+/* EIASC is km_interval_fired with the firing sums of its own pass: one
+ * copy of its walks serves every entry point (the images' flash). */
 int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out)
 {
-    struct km_sums t;
+    struct km_firing f;
 
+    if (algo != KM_ALGO_EIASC) {
+        return km_iterative(algo, c, lo, hi, order, n, out);
+    }
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
-        km_sum_lo(c, lo, hi, n, &t);
-    } else {
-        km_sum_all(c, lo, hi, n, &t);
-    }
-    return km_reduce(algo, c, lo, hi, order, n, &t, out);
+    km_firing_sums(lo, hi, n, &f);
+    return km_interval_fired(algo, c, lo, hi, order, n, &f, out);
 }
 
-/* km_sum_lo's sums of lo and hi, in its order and association. */
+/* Sums of lo and of hi, even and odd rules apart (the last of an odd n
+ * with the even ones), the two added last: the association of
+ * km_dots_row, so that EIASC's whole-box sums are those of one pass. */
 void km_firing_sums(const float *lo, const float *hi, size_t n,
                     struct km_firing *f)
 {
@@ -599,8 +706,7 @@ void km_firing_sums(const float *lo, const float *hi, size_t n,
 #define KM_DOT_ROWS 5u
 
 /* sum lo c of KM_DOT_ROWS rows, row j at c + j * stride, into slc[j]: for
- * every row km_sum_lo's order and association (even and odd rules apart,
- * the last of an odd n with the even ones, the two added last). */
+ * every row km_dots_row's order and association. */
 KM_HOT void km_dots_rows(const float *c, size_t stride, const float *lo, size_t n,
                          float *slc)
 {
@@ -638,22 +744,6 @@ KM_HOT void km_dots_rows(const float *c, size_t stride, const float *lo, size_t 
     slc[4] = e4 + o4;
 }
 
-/* The same for one row. */
-KM_HOT void km_dots_row(const float *c, const float *lo, size_t n, float *slc)
-{
-    float even = 0.0f, odd = 0.0f;
-    size_t i = 0;
-
-    for (; i + 1 < n; i += 2) {
-        even += lo[i] * c[i];
-        odd += lo[i + 1] * c[i + 1];
-    }
-    if (i < n) {
-        even += lo[i] * c[i];
-    }
-    *slc = even + odd;
-}
-
 void km_firing_dots(const float *c, size_t stride, size_t m, const float *lo, size_t n,
                     float *slc)
 {
@@ -663,13 +753,13 @@ void km_firing_dots(const float *c, size_t stride, size_t m, const float *lo, si
         km_dots_rows(c + j * stride, stride, lo, n, slc + j);
     }
     for (; j < m; j++) {
-        km_dots_row(c + j * stride, lo, n, slc + j);
+        km_dots_row(c + j * stride, 0.0f, lo, n, slc + j);
     }
 }
 
 /* EIASC's one pass over every rule with its output-independent sums taken
- * from f: sum lo c alone, in km_sum_lo's order. The rest is km_interval's
- * EIASC, so the same bits. */
+ * from f: sum lo c alone, in km_firing_dots' order. The rest is
+ * km_interval_dotted. */
 int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
                       const float *hi, const km_idx_t *order, size_t n,
                       const struct km_firing *f, struct km_result *out)
@@ -677,27 +767,38 @@ int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
     float slc = 0.0f;
 
     if (algo == KM_ALGO_EIASC && f != NULL && !km_args_bad(algo, c, lo, hi, order, n, out)) {
-        km_dots_row(c, lo, n, &slc);
+        km_dots_row(c, 0.0f, lo, n, &slc);
     }
     return km_interval_dotted(algo, c, lo, hi, order, n, f, slc, out);
 }
 
+/* The network's hot path: EIASC from the sums given, specialised for
+ * unshifted consequents; clustered ones go to km_shifted, whose sum
+ * lo (c - ref) replaces slc. */
 int km_interval_dotted(enum km_algo algo, const float *c, const float *lo,
                        const float *hi, const km_idx_t *order, size_t n,
                        const struct km_firing *f, float slc, struct km_result *out)
 {
     struct km_sums t;
+    float ref;
 
-    if (algo != KM_ALGO_EIASC || f == NULL) {
-        return f == NULL ? IT2_E_INVAL : km_interval(algo, c, lo, hi, order, n, out);
+    if (f == NULL) {
+        return IT2_E_INVAL;
+    }
+    if (algo != KM_ALGO_EIASC) {
+        return km_iterative(algo, c, lo, hi, order, n, out);
     }
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
+    }
+    ref = km_ref(c, order, n);
+    if (ref != 0.0f) {
+        return km_shifted(KM_ALGO_EIASC, c, lo, hi, order, n, f, ref, out);
     }
     t.slc = slc;
     t.sl = f->sl;
     t.sh = f->sh;
     t.shc = 0.0f;
     t.shac = 0.0f;
-    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, out);
+    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, 0.0f, out);
 }

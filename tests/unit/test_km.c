@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -422,10 +423,12 @@ static void leaves_the_result_untouched_on_error(void **state)
     assert_true(r.y_l == 1.5f && r.y_r == 2.5f && r.l == 3 && r.r == 4);
 }
 
+/* Consequents a factor 3 apart are not clustered (km.c sums them as
+ * they are), and 1e38 + 3e38 overflows. */
 static void reports_range_when_the_sums_overflow(void **state)
 {
     struct km_result r;
-    float c[2] = { 3e38f, 3e38f }, lo[2] = { 1.0f, 1.0f },
+    float c[2] = { 1e38f, 3e38f }, lo[2] = { 1.0f, 1.0f },
           hi[2] = { 1.0f, 1.0f };
     km_idx_t order[2] = { 0, 1 };
 
@@ -447,6 +450,122 @@ static void refuses_an_overflowing_end_from_firings_lo_above_hi(void **state)
                      IT2_E_RANGE);
     assert_true(r.y_l == 7.0f && r.y_r == 7.0f);
 }
+
+/* Clustered consequents are summed relative to one of them: near the top
+ * of float's range their sums need not overflow, and equal ones give
+ * exactly their value. */
+static void clustered_consequents_near_the_float_limit_do_not_overflow(void **state)
+{
+    struct km_result r;
+    float c[3] = { 3e38f, 3e38f, 3.1e38f }, lo[3] = { 1.0f, 0.5f, 0.25f },
+          hi[3] = { 1.0f, 1.0f, 1.0f };
+    km_idx_t order[3] = { 0, 1, 2 };
+
+    assert_int_equal(km_interval(km_algo_of(state), c, lo, hi, order, 2, &r),
+                     IT2_OK);
+    assert_true(r.y_l == 3e38f && r.y_r == 3e38f);
+    assert_int_equal(km_interval(km_algo_of(state), c, lo, hi, order, 3, &r),
+                     IT2_OK);
+    assert_true(r.y_l >= 3e38f && r.y_l < r.y_r && r.y_r <= 3.1e38f);
+}
+
+/* Consequents clustered at centre +- spread: the error bound relative to
+ * the spread, docs/km.md "Clustered consequents". */
+struct km_cluster {
+    double centre, spread;
+};
+
+static const struct km_cluster km_clusters[] = {
+    { 5.0, 3e-4 },    { -5.0, 3e-4 }, { 1000.0, 1e-2 }, { 0.1, 1e-6 },
+    { -70.0, 0.5 },   { 3e-3, 2e-7 }, { 4.0, 3e-4 },    { 1e30, 1e25 },
+    { 1.0, 0.1 },     { -2.0, 0.25 },
+};
+
+/* |y - y_ref| <= max(1e-5, 4 n FLT_EPSILON) (c_max - c_min)
+ *                + FLT_EPSILON |y_ref|: the error of sums of terms of the
+ * size of the spread, and the rounding of the final shift back. */
+static double km_cluster_err(double y, double ref, double bound_scale, size_t n)
+{
+    double tol = 4.0 * (double)n * (double)FLT_EPSILON;
+    double bound = (tol > KM_TOL ? tol : KM_TOL) * bound_scale +
+                   (double)FLT_EPSILON * fabs(ref);
+    return fabs(y - ref) / bound;
+}
+
+/* |y - ref| less the rounding of ref to float (half its spacing), for the
+ * report: with a spread of a few floats, that rounding is most of it. */
+static double km_beyond_rounding(double y, double ref)
+{
+    int e;
+    double half;
+
+    (void)frexp(ref, &e);
+    half = ldexp(1.0, e - 25);
+    return fmax(0.0, fabs(y - ref) - half);
+}
+
+static void clustered_consequents_keep_the_width_within_the_bound(void **state)
+{
+    static const size_t sizes[] = { 1, 2, 3, 5, 8, 12, 81, 128, 1024 };
+    struct km_brute_rng g;
+    enum km_algo algo = km_algo_of(state);
+    double worst = 0.0, worst_spread = 0.0;
+
+    km_brute_seed(&g, 31);
+    for (size_t ci = 0; ci < sizeof km_clusters / sizeof km_clusters[0]; ci++) {
+        for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+            size_t n = sizes[si];
+            int cases = n > 128 ? 4 : n > 12 ? 20 : 100;
+            for (int t = 0; t < cases; t++) {
+                double yl, yr, w, el, er, cmin = INFINITY, cmax = -INFINITY;
+                struct km_result r;
+
+                km_brute_random_case(&g, n, (enum km_brute_kind)(t % 5), &km_case);
+                for (size_t i = 0; i < n; i++) {
+                    double u = 2.0 * km_brute_unit(&g) - 1.0;
+                    km_case.c[i] = (float)(km_clusters[ci].centre + km_clusters[ci].spread * u);
+                    cmin = fmin(cmin, (double)km_case.c[i]);
+                    cmax = fmax(cmax, (double)km_case.c[i]);
+                }
+                km_brute_order(km_case.c, km_case.order, n);
+                r = km_solve(algo, &km_case);
+                if (n <= KM_BRUTE_MAX_N) {
+                    assert_true(km_brute_vertices(km_case.c, km_case.lo, km_case.hi, n, &yl,
+                                                  &yr) > 0);
+                } else {
+                    assert_true(km_brute_scan(km_case.c, km_case.lo, km_case.hi, n, &yl,
+                                              &yr) > 0);
+                }
+                w = cmax - cmin;
+                el = km_cluster_err((double)r.y_l, yl, w, n);
+                er = km_cluster_err((double)r.y_r, yr, w, n);
+                if (!(el <= 1.0 && er <= 1.0)) {
+                    km_print_case(&km_case);
+                    print_message("centre %g spread %g n %zu: got [%.9g, %.9g], want "
+                                  "[%.17g, %.17g], %.3g and %.3g of the bound\n",
+                                  km_clusters[ci].centre, km_clusters[ci].spread, n,
+                                  (double)r.y_l, (double)r.y_r, yl, yr, el, er);
+                }
+                assert_true(el <= 1.0);
+                assert_true(er <= 1.0);
+                assert_true(r.y_l <= r.y_r);
+                worst = fmax(worst, fmax(el, er));
+                if (w > 0.0) {
+                    worst_spread = fmax(worst_spread,
+                                        fmax(km_beyond_rounding((double)r.y_l, yl),
+                                             km_beyond_rounding((double)r.y_r, yr)) / w);
+                }
+            }
+        }
+    }
+    printf("clustered: worst error %.3g of the bound; beyond the rounding to float, %.3g of the spread\n", worst,
+           worst_spread);
+}
+
+/* km_interval_fired and km_interval_dotted are km_interval bit for bit on
+ * clustered consequents too (their shifted path), rows scaled as in
+ * dotted_rows_are_km_interval_bit_for_bit. */
+static void fired_and_dotted_are_km_interval_bit_for_bit_when_clustered(void **state);
 
 static void reports_range_for_a_nan_input(void **state)
 {
@@ -547,6 +666,51 @@ static void dotted_rows_are_km_interval_bit_for_bit(void **state)
     }
 }
 
+static void fired_and_dotted_are_km_interval_bit_for_bit_when_clustered(void **state)
+{
+    struct km_brute_rng g;
+    enum km_algo algo = km_algo_of(state);
+
+    km_brute_seed(&g, 37);
+    for (int t = 0; t < 1000; t++) {
+        const struct km_cluster *cl = &km_clusters[(size_t)t % (sizeof km_clusters /
+                                                                sizeof km_clusters[0])];
+        struct km_firing f;
+        float slc[KM_DOT_TEST_ROWS];
+
+        km_random(&g, (enum km_brute_kind)(t % 5));
+        for (size_t i = 0; i < km_case.n; i++) {
+            km_case.c[i] = (float)(cl->centre + cl->spread * (2.0 * km_brute_unit(&g) - 1.0));
+        }
+        km_brute_order(km_case.c, km_case.order, km_case.n);
+        for (size_t j = 0; j < KM_DOT_TEST_ROWS; j++) {
+            for (size_t i = 0; i < km_case.n; i++) {
+                km_dot_rows[j][i] = km_dot_scale[j] * km_case.c[i];
+            }
+        }
+        km_firing_sums(km_case.lo, km_case.hi, km_case.n, &f);
+        km_firing_dots(km_dot_rows[0], KM_MAX_RULES, KM_DOT_TEST_ROWS, km_case.lo, km_case.n,
+                       slc);
+        for (size_t j = 0; j < KM_DOT_TEST_ROWS; j++) {
+            struct km_result a, b, d;
+            int ea, eb, ed;
+            memset(&a, 0, sizeof a);
+            memset(&b, 0, sizeof b);
+            memset(&d, 0, sizeof d);
+            ea = km_interval(algo, km_dot_rows[j], km_case.lo, km_case.hi, km_case.order,
+                             km_case.n, &a);
+            eb = km_interval_fired(algo, km_dot_rows[j], km_case.lo, km_case.hi, km_case.order,
+                                   km_case.n, &f, &b);
+            ed = km_interval_dotted(algo, km_dot_rows[j], km_case.lo, km_case.hi,
+                                    km_case.order, km_case.n, &f, slc[j], &d);
+            assert_int_equal(ea, eb);
+            assert_int_equal(ea, ed);
+            assert_memory_equal(&a, &b, sizeof a);
+            assert_memory_equal(&a, &d, sizeof a);
+        }
+    }
+}
+
 static void fired_rejects_missing_sums(void **state)
 {
     struct km_result r;
@@ -587,10 +751,13 @@ int main(void)
         KM_TEST(rejects_a_rule_count_out_of_range),
         KM_TEST(leaves_the_result_untouched_on_error),
         KM_TEST(reports_range_when_the_sums_overflow),
+        KM_TEST(clustered_consequents_near_the_float_limit_do_not_overflow),
+        KM_TEST(clustered_consequents_keep_the_width_within_the_bound),
         KM_TEST(reports_range_for_a_nan_input),
         KM_TEST(refuses_an_overflowing_end_from_firings_lo_above_hi),
         KM_TEST(fired_is_km_interval_bit_for_bit),
         KM_TEST(dotted_rows_are_km_interval_bit_for_bit),
+        KM_TEST(fired_and_dotted_are_km_interval_bit_for_bit_when_clustered),
         KM_TEST(fired_rejects_missing_sums),
         cmocka_unit_test(rejects_an_unknown_algorithm),
     };
