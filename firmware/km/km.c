@@ -39,9 +39,11 @@
 #if defined(__GNUC__)
 #define KM_HOT static inline __attribute__((always_inline))
 #define KM_COLD static __attribute__((noinline))
+#define KM_SHARED static __attribute__((noinline))
 #else
 #define KM_HOT static inline
 #define KM_COLD static
+#define KM_SHARED static
 #endif
 
 /* Whole-box sums, in rule index order. */
@@ -299,28 +301,23 @@ KM_HOT int km_iterate(const struct km_view *v, struct km_state *s,
  * on the vertex where the rule in question takes lo, and the sums only
  * grow, so no test is ill-conditioned. Bounded by n. The hot loop of the
  * default algorithm, so written out on locals. A vertex without firing
- * has no centroid to test: the first loop crosses them (only a box with
- * every lo zero has any). Once b > 0 it stays so (d = hi - lo >= 0, and
- * the sums were checked finite), so the second loop, where nearly every
- * call spends its time, need not test it again. */
-KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y)
+ * has no centroid to test and is crossed (only a box with every lo zero
+ * has any). fired (a constant): the caller has sum lo > 0, so b > 0 from
+ * the start and stays so (d = hi - lo >= 0, the sums checked finite), and
+ * the hot copy need not test it per rule. */
+KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y,
+                     int fired)
 {
     const km_idx_t *q = v->ord;
     float a = s->a;
     float b = s->b;
     size_t k = 0;
 
-    for (; k < v->n && !(b > 0.0f); k++, q += v->step) {
-        size_t i = *q;
-        float d = v->hi[i] - v->lo[i];
-        a += km_cv(v, i) * d;
-        b += d;
-    }
     for (; k < v->n; k++, q += v->step) {
         size_t i = *q;
         float ck = km_cv(v, i);
         float d;
-        if (a <= ck * b) {
+        if ((fired || b > 0.0f) && a <= ck * b) {
             break;
         }
         d = v->hi[i] - v->lo[i];
@@ -379,13 +376,14 @@ KM_HOT int km_two(const struct km_view *v, enum km_algo algo, float a0,
  * start, the centroid of the box's midpoint firing (signed); k_ekm: EKM's
  * starting switch point. */
 KM_HOT int km_side(const struct km_view *v, enum km_algo algo, float a0,
-                   float sl0, float y0, size_t k_ekm, float *y, size_t *k)
+                   float sl0, float y0, size_t k_ekm, int fired, float *y,
+                   size_t *k)
 {
     struct km_state s = { 0, a0, sl0, sl0 };
     int err = IT2_OK;
 
     if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
-        km_eiasc(v, &s, y);
+        km_eiasc(v, &s, y, fired);
     } else if (v->n == 2 && km_two(v, algo, a0, sl0, y0, y)) {
         s.k = 1;
     } else {
@@ -455,7 +453,8 @@ KM_HOT int km_sums_finite(const struct km_sums *t)
 KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
                   const float *hi, const km_idx_t *order, size_t n,
                   const struct km_sums *t, float err_a, float err_b,
-                  float y0, float ref, int mirror, float *y, size_t *k)
+                  float y0, float ref, int mirror, int fired, float *y,
+                  size_t *k)
 {
     struct km_view v = { c, lo, hi, order, 1, 1.0f, n, err_a, err_b, ref };
     /* EKM's starting points: n / 2.4 for the left end, n / 1.7 for the
@@ -472,7 +471,7 @@ KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
         y0 = -y0;
         k_ekm = n - (10u * n + 8u) / 17u;
     }
-    err = km_side(&v, algo, a0, t->sl, y0, k_ekm, y, k);
+    err = km_side(&v, algo, a0, t->sl, y0, k_ekm, fired, y, k);
     if (mirror) {
         *y = -*y;
         *k = n - *k;
@@ -480,11 +479,62 @@ KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
     return err;
 }
 
+/* Both ends by km_end with nothing constant: one copy of the walks, for
+ * the calls off the hot path (km_shifted). */
+KM_COLD int km_end_any(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_sums *t, float err_a, float err_b,
+                       float y0, float ref, float *yl, size_t *l, float *yr,
+                       size_t *r)
+{
+    int err = IT2_OK;
+
+    for (int mirror = 0; mirror < 2 && err >= 0; mirror++) {
+        err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref,
+                     mirror, 0, mirror ? yr : yl, mirror ? r : l);
+    }
+    return err;
+}
+
+/* The ends into *out, shifted back by ref. Out of line, one copy for
+ * the hot and the generic reduction (the images' flash; a call per
+ * reduction). */
+KM_SHARED int km_finish(float yl, float yr, size_t l, size_t r, float ref,
+                        struct km_result *out)
+{
+    /* Both ends of a (near) point interval are the same average summed in
+     * two orders; keep y_l <= y_r against the last-ulp difference. Only
+     * firings outside 0 <= lo <= hi put the ends far apart in this order,
+     * and then yr - yl may overflow: refused, never an infinite end. */
+    if (yl > yr) {
+        yl = yl + 0.5f * (yr - yl);
+        yr = yl;
+    }
+    /* Shifted back: one rounding each, monotone, so y_l <= y_r stays. Not
+     * when unshifted, where y + 0 would turn a -0 end into +0. */
+    if (ref != 0.0f) {
+        yl += ref;
+        yr += ref;
+    }
+    /* One test for an overflow in the walks, in the mean above or in the
+     * shift: each keeps an infinity or NaN one (x + inf, inf - inf). */
+    if (!km_finite(yl) || !km_finite(yr)) {
+        return IT2_E_RANGE;
+    }
+    out->y_l = yl;
+    out->y_r = yr;
+    out->l = (km_idx_t)l;
+    out->r = (km_idx_t)r;
+    return IT2_OK;
+}
+
 /* km_interval from the whole-box sums t, past the pass that formed them,
- * of the consequents read as c - ref; ref is added back to both ends. */
+ * of the consequents read as c - ref; ref is added back to both ends.
+ * hot (a constant): both ends inlined and specialised, ref 0 and, for
+ * EIASC, sum lo > 0 (km_eiasc's fired); else km_end_any. */
 KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
                      const float *hi, const km_idx_t *order, size_t n,
-                     const struct km_sums *t, float ref,
+                     const struct km_sums *t, float ref, int hot,
                      struct km_result *out)
 {
     float yl, yr, tol, err_a, err_b, y0;
@@ -505,44 +555,22 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
     err_a = tol * t->shac;
     err_b = tol * t->sh;
     y0 = algo == KM_ALGO_KM ? (t->slc + t->shc) / (t->sl + t->sh) : 0.0f;
-    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref, 0,
-                 &yl, &l);
+    if (hot) {
+        err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0.0f, 0,
+                     1, &yl, &l);
+        if (err < 0) {
+            return err;
+        }
+        err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0.0f, 1,
+                     1, &yr, &r);
+    } else {
+        err = km_end_any(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref,
+                         &yl, &l, &yr, &r);
+    }
     if (err < 0) {
         return err;
     }
-    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref, 1,
-                 &yr, &r);
-    if (err < 0) {
-        return err;
-    }
-    if (!km_finite(yl) || !km_finite(yr)) {
-        return IT2_E_RANGE;
-    }
-    /* Both ends of a (near) point interval are the same average summed in
-     * two orders; keep y_l <= y_r against the last-ulp difference. Only
-     * firings outside 0 <= lo <= hi put the ends far apart in this order,
-     * and then yr - yl may overflow: refused, never an infinite end. */
-    if (yl > yr) {
-        yl = yl + 0.5f * (yr - yl);
-        if (!km_finite(yl)) {
-            return IT2_E_RANGE;
-        }
-        yr = yl;
-    }
-    /* Shifted back: one rounding each, monotone, so y_l <= y_r stays. Not
-     * when unshifted, where y + 0 would turn a -0 end into +0. */
-    if (ref != 0.0f) {
-        yl += ref;
-        yr += ref;
-        if (!km_finite(yl) || !km_finite(yr)) {
-            return IT2_E_RANGE;
-        }
-    }
-    out->y_l = yl;
-    out->y_r = yr;
-    out->l = (km_idx_t)l;
-    out->r = (km_idx_t)r;
-    return IT2_OK;
+    return km_finish(yl, yr, l, r, ref, out);
 }
 
 /* The algorithms built run from this one to EIASC: all three, or EIASC
@@ -569,9 +597,9 @@ KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
  * consequents". */
 #define KM_SHIFT_ULPS 0x200000u
 
-/* The reference c_ref, or 0 for none: c[order[n / 2]] (a middle one)
- * when c[order[0]] and c[order[n - 1]] share a sign and are within
- * KM_SHIFT_ULPS floats. Then every c_i and c_ref are multiples of the
+/* km_clustered: c[order[0]] and c[order[n - 1]] share a sign and are
+ * within KM_SHIFT_ULPS floats; km_ref: the reference c_ref then,
+ * c[order[n / 2]] (a middle one), else 0 for none. Then every c_i and c_ref are multiples of the
  * float spacing u at the smaller end, at most 2^22 u apart (the range
  * spans at most two binades), so c_i - c_ref is a float: the subtraction
  * is exact, and the shifted problem is an ordinary one with the same order
@@ -579,7 +607,7 @@ KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
  * result moves exactly with c, so only the final y + c_ref rounds. Read
  * from the bits (two loads, integer tests), since every call pays it. A
  * NaN or infinity may pass: it reaches a sum, RANGE as unshifted. */
-KM_HOT float km_ref(const float *c, const km_idx_t *order, size_t n)
+KM_HOT int km_clustered(const float *c, const km_idx_t *order, size_t n)
 {
     uint32_t u0, u1;
 
@@ -587,17 +615,21 @@ KM_HOT float km_ref(const float *c, const km_idx_t *order, size_t n)
     memcpy(&u1, &c[order[n - 1]], sizeof u1);
     /* Sign-magnitude bits: same sign, and |u1 - u0| <= KM_SHIFT_ULPS as
      * one unsigned comparison (the difference wraps for negatives). */
-    if (((u0 ^ u1) & 0x80000000u) != 0u ||
-        u1 - u0 + KM_SHIFT_ULPS > 2u * KM_SHIFT_ULPS) {
-        return 0.0f;
-    }
-    return c[order[n / 2]];
+    return ((u0 ^ u1) & 0x80000000u) == 0u &&
+           u1 - u0 + KM_SHIFT_ULPS <= 2u * KM_SHIFT_ULPS;
+}
+
+KM_HOT float km_ref(const float *c, const km_idx_t *order, size_t n)
+{
+    return km_clustered(c, order, n) ? c[order[n / 2]] : 0.0f;
 }
 
 /* sum lo (c - ref) of one row, in km_firing_dots' order and association
  * (even and odd rules apart, the last of an odd n with the even ones, the
- * two added last). ref is 0 but on the shifted path (km_shifted). */
-KM_HOT void km_dots_row(const float *c, float ref, const float *lo, size_t n,
+ * two added last). ref is 0 but on the shifted path (km_shifted), and
+ * c - 0 is c. Out of line, one copy: none of its callers is the
+ * network's hot path (km_firing_dots runs it past five rows only). */
+KM_COLD void km_dots_row(const float *c, float ref, const float *lo, size_t n,
                         float *slc)
 {
     float even = 0.0f, odd = 0.0f;
@@ -613,18 +645,20 @@ KM_HOT void km_dots_row(const float *c, float ref, const float *lo, size_t n,
     *slc = even + odd;
 }
 
-/* Any algorithm on consequents clustered far from 0 (ref = km_ref, not
- * 0): the whole-box sums and the walks of c - ref, the result shifted
- * back. Out of line and generic in ref: the network's mixed-sign
- * consequents never come here, and its path keeps no subtraction per
- * rule. EIASC takes its firing sums from f (km_firing_sums' bits, whichever
- * entry point), so every entry point gives the same bits here too. */
+/* Any algorithm, ref = km_ref (0 for none): the whole-box sums and
+ * the walks of c - ref, the result shifted back. One out-of-line copy,
+ * generic in everything: clustered consequents, EIASC on a box with
+ * every lo zero, and km_interval's EIASC (the flash of the images, which
+ * have one such call per learning step, on the training path). With ref
+ * 0 it gives the hot path's bits: c - 0 is c, and b > 0 is tested where
+ * the hot copy knows it. EIASC takes its firing sums from f
+ * (km_firing_sums' bits, whichever entry point). */
 KM_COLD int km_shifted(enum km_algo algo, const float *c, const float *lo,
                        const float *hi, const km_idx_t *order, size_t n,
-                       const struct km_firing *f, float ref,
-                       struct km_result *out)
+                       const struct km_firing *f, struct km_result *out)
 {
     struct km_sums t;
+    float ref = km_ref(c, order, n);
 
     if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
         km_dots_row(c, ref, lo, n, &t.slc);
@@ -635,7 +669,7 @@ KM_COLD int km_shifted(enum km_algo algo, const float *c, const float *lo,
     } else {
         km_sum_all(c, ref, lo, hi, n, &t);
     }
-    return km_reduce(algo, c, lo, hi, order, n, &t, ref, out);
+    return km_reduce(algo, c, lo, hi, order, n, &t, ref, 0, out);
 }
 
 /* KM and EKM (and an unknown algo: INVAL), which take no firing sums. */
@@ -644,22 +678,21 @@ static int km_iterative(enum km_algo algo, const float *c, const float *lo,
                         struct km_result *out)
 {
     struct km_sums t;
-    float ref;
 
     if (!KM_WITH_ITERATIVE || algo == KM_ALGO_EIASC ||
         km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    ref = km_ref(c, order, n);
-    if (ref != 0.0f) {
-        return km_shifted(algo, c, lo, hi, order, n, NULL, ref, out);
+    if (km_ref(c, order, n) != 0.0f) {
+        return km_shifted(algo, c, lo, hi, order, n, NULL, out);
     }
     km_sum_all(c, 0.0f, lo, hi, n, &t);
-    return km_reduce(algo, c, lo, hi, order, n, &t, 0.0f, out);
+    return km_reduce(algo, c, lo, hi, order, n, &t, 0.0f, 1, out);
 }
 
-/* EIASC is km_interval_fired with the firing sums of its own pass: one
- * copy of its walks serves every entry point (the images' flash). */
+/* EIASC: km_firing_sums, then km_shifted (with ref 0 unless clustered):
+ * the same bits as km_interval_fired, and no copy of the walks of its
+ * own (the images' flash). */
 int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out)
@@ -673,7 +706,7 @@ int km_interval(enum km_algo algo, const float *c, const float *lo,
         return IT2_E_INVAL;
     }
     km_firing_sums(lo, hi, n, &f);
-    return km_interval_fired(algo, c, lo, hi, order, n, &f, out);
+    return km_shifted(algo, c, lo, hi, order, n, &f, out);
 }
 
 /* Sums of lo and of hi, even and odd rules apart (the last of an odd n
@@ -773,14 +806,13 @@ int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
 }
 
 /* The network's hot path: EIASC from the sums given, specialised for
- * unshifted consequents; clustered ones go to km_shifted, whose sum
- * lo (c - ref) replaces slc. */
+ * unshifted consequents and sum lo > 0; anything else goes to km_shifted,
+ * whose sum lo (c - ref) replaces slc. */
 int km_interval_dotted(enum km_algo algo, const float *c, const float *lo,
                        const float *hi, const km_idx_t *order, size_t n,
                        const struct km_firing *f, float slc, struct km_result *out)
 {
     struct km_sums t;
-    float ref;
 
     if (f == NULL) {
         return IT2_E_INVAL;
@@ -791,14 +823,13 @@ int km_interval_dotted(enum km_algo algo, const float *c, const float *lo,
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    ref = km_ref(c, order, n);
-    if (ref != 0.0f) {
-        return km_shifted(KM_ALGO_EIASC, c, lo, hi, order, n, f, ref, out);
+    if (km_clustered(c, order, n) || !(f->sl > 0.0f)) {
+        return km_shifted(KM_ALGO_EIASC, c, lo, hi, order, n, f, out);
     }
     t.slc = slc;
     t.sl = f->sl;
     t.sh = f->sh;
     t.shc = 0.0f;
     t.shac = 0.0f;
-    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, 0.0f, out);
+    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, 0.0f, 1, out);
 }
