@@ -120,6 +120,9 @@ $(PYIT2FLS_STAMP): $(LCM_STAMP)
 
 # Bit-identity of firmware/km against a revision (default HEAD, i.e. the
 # last commit): `make bench-km-identity KM_REF=<rev>` (docs/performance.md);
+# KM_ID_FLAGS=--clustered-may-differ against a revision from before the
+# clustered consequents' shift (docs/km.md): those cases are checked
+# against the exact scan instead, and counted;
 # `make bench-identity REF=<rev>` also runs the IT2FNN under every
 # configuration below with REF's km.c and it2fnn.c and with the tree's.
 REF ?= HEAD
@@ -132,11 +135,12 @@ bench-km-identity: $(FW_LIB) ## firmware/km against KM_REF=<rev>, bit for bit, o
 	@git show $(KM_REF):firmware/km/km.c > $(KM_ID_DIR)/ref/km/km.c
 	@git show $(KM_REF):firmware/km/km.h > $(KM_ID_DIR)/ref/km/km.h
 	$(CC) -I$(KM_ID_DIR)/ref $(HOST_CFLAGS) -Dkm_interval=ref_km_interval \
-	  -Dkm_firing_sums=ref_km_firing_sums -Dkm_interval_fired=ref_km_interval_fired -c \
+	  -Dkm_firing_sums=ref_km_firing_sums -Dkm_interval_fired=ref_km_interval_fired \
+	  -Dkm_firing_dots=ref_km_firing_dots -Dkm_interval_dotted=ref_km_interval_dotted -c \
 	  $(KM_ID_DIR)/ref/km/km.c -o $(KM_ID_DIR)/ref_km.o
 	$(CC) $(HOST_C99_CFLAGS) $(FW_INC) -Itests/unit -Itests/unit/support tests/bench/km_identity.c \
 	  tests/unit/support/km_brute.c $(KM_ID_DIR)/ref_km.o $(FW_LIB) -lm -o $(KM_ID_DIR)/km_identity
-	$(KM_ID_DIR)/km_identity $(KM_ID_CASES)
+	$(KM_ID_DIR)/km_identity $(KM_ID_CASES) $(KM_ID_FLAGS)
 
 NET_ID_DIR := $(BENCH_DIR)/net-identity
 NET_ID_CONFIGS := "-DIT2_SETS=2" "-DIT2_SETS=3" "-DIT2_SETS=4" "-DIT2_SETS=5" \

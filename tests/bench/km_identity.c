@@ -9,8 +9,15 @@
  * scaled by powers of two to the ends of float's range or past it, some
  * with a NaN, n = 0 and an unknown algorithm, and the bench's presorted
  * cases. Exit 1 on the first difference, which it prints.
- *   km_identity [cases per size]                       */
+ * --clustered-may-differ (against a revision from before km.c summed
+ * clustered consequents relative to one of them, docs/km.md): a case
+ * whose sorted consequents' ends share a sign within 2^21 floats may
+ * differ; ours must then be OK and within the clustered bound of the
+ * exact switch scan. Such differences are counted and printed.
+ *   km_identity [cases per size] [--clustered-may-differ] */
+#include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,7 +29,37 @@ int ref_km_interval(enum km_algo algo, const float *c, const float *lo,
                     const float *hi, const km_idx_t *order, size_t n,
                     struct km_result *out);
 
-static unsigned long long k_compared;
+static unsigned long long k_compared, k_clustered_calls, k_clustered_differ;
+static int k_clustered_may_differ;
+
+/* km.c's km_clustered, from the sorted ends' bits. */
+static int k_clustered(const struct km_brute_case *k)
+{
+    uint32_t u0, u1;
+
+    if (k->n < 1) {
+        return 0;
+    }
+    memcpy(&u0, &k->c[k->order[0]], sizeof u0);
+    memcpy(&u1, &k->c[k->order[k->n - 1]], sizeof u1);
+    return ((u0 ^ u1) & 0x80000000u) == 0u && u1 - u0 + 0x200000u <= 0x400000u;
+}
+
+/* docs/km.md, clustered consequents: |y - y_ref| <= max(1e-5, 4 n eps)
+ * (c_max - c_min) + eps |y_ref|. */
+static int k_within_cluster_bound(const struct km_brute_case *k,
+                                  const struct km_result *a)
+{
+    double yl, yr, tol = 4.0 * (double)k->n * (double)FLT_EPSILON;
+    double w = (double)k->c[k->order[k->n - 1]] - (double)k->c[k->order[0]];
+
+    tol = tol > 1e-5 ? tol : 1e-5;
+    if (km_brute_scan(k->c, k->lo, k->hi, k->n, &yl, &yr) == 0) {
+        return 0;
+    }
+    return fabs((double)a->y_l - yl) <= tol * w + (double)FLT_EPSILON * fabs(yl) &&
+           fabs((double)a->y_r - yr) <= tol * w + (double)FLT_EPSILON * fabs(yr);
+}
 
 static int k_same(const struct km_brute_case *k, enum km_algo algo)
 {
@@ -34,6 +71,12 @@ static int k_same(const struct km_brute_case *k, enum km_algo algo)
     ea = km_interval(algo, k->c, k->lo, k->hi, k->order, k->n, &a);
     eb = ref_km_interval(algo, k->c, k->lo, k->hi, k->order, k->n, &b);
     k_compared++;
+    k_clustered_calls += (unsigned long long)k_clustered(k);
+    if ((ea != eb || memcmp(&a, &b, sizeof a) != 0) && k_clustered_may_differ &&
+        k_clustered(k) && ea == IT2_OK && k_within_cluster_bound(k, &a)) {
+        k_clustered_differ++;
+        return 1;
+    }
     if (ea != eb || memcmp(&a, &b, sizeof a) != 0) {
         printf("DIFFERENT: algo %d n %zu: ours %d [%.9g, %.9g] l %u r %u, "
                "reference %d [%.9g, %.9g] l %u r %u\n", (int)algo, k->n, ea,
@@ -58,9 +101,17 @@ int main(int argc, char **argv)
     static const size_t sizes[] = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12,
                                     13, 14, 15, 16, 17, 20, 24, 81, 128,
                                     1024 };
-    static struct km_brute_case k;
-    long per = argc > 1 ? atol(argv[1]) : 20000;
+    static struct km_brute_case k, t;
+    long per = 20000;
     struct km_brute_rng g;
+
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--clustered-may-differ") == 0) {
+            k_clustered_may_differ = 1;
+        } else {
+            per = atol(argv[i]);
+        }
+    }
 
     km_brute_seed(&g, 20261214u);
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
@@ -75,9 +126,10 @@ int main(int argc, char **argv)
             case 3: k_scale(&k, 0x1p60f, 0x1p40f); break;
             case 5: k_scale(&k, 0x1p100f, 0x1p30f); break; /* overflows */
             case 6: k.hi[(size_t)m % n] = (float)NAN; break;
-            case 4: /* presorted, the identity order */
+            case 4: /* presorted, the identity order (from a copy of the
+                     * whole case: permuted in place, it is not sorted) */
+                t = k;
                 for (size_t i = 0; i < n; i++) {
-                    struct km_brute_case t = k;
                     k.c[i] = t.c[t.order[i]];
                     k.lo[i] = t.lo[t.order[i]];
                     k.hi[i] = t.hi[t.order[i]];
@@ -117,6 +169,13 @@ int main(int argc, char **argv)
                 }
             }
         }
+    }
+    if (k_clustered_may_differ) {
+        printf("km_identity: %llu calls, every word identical to the reference but "
+               "%llu of the %llu on clustered consequents, each within the clustered "
+               "bound of the exact scan\n", k_compared, k_clustered_differ,
+               k_clustered_calls);
+        return 0;
     }
     printf("km_identity: %llu calls, every word identical to the "
            "reference\n", k_compared);
