@@ -621,7 +621,10 @@ KM_HOT int km_clustered(const float *c, const km_idx_t *order, size_t n)
 
 KM_HOT float km_ref(const float *c, const km_idx_t *order, size_t n)
 {
-    return km_clustered(c, order, n) ? c[order[n / 2]] : 0.0f;
+    /* One rule is not shifted: its centroid is c within a rounding either
+     * way, and unshifted KM keeps the switch point of that tie (0 or 1)
+     * that the golden vectors hold. */
+    return n > 1 && km_clustered(c, order, n) ? c[order[n / 2]] : 0.0f;
 }
 
 /* sum lo (c - ref) of one row, in km_firing_dots' order and association
