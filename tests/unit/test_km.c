@@ -506,7 +506,9 @@ static double km_beyond_rounding(double y, double ref)
 
 static void clustered_consequents_keep_the_width_within_the_bound(void **state)
 {
-    static const size_t sizes[] = { 1, 2, 3, 5, 8, 12, 81, 128, 1024 };
+    /* From two rules: one has no spread, and is not shifted
+     * (single_rule_gives_its_consequent). */
+    static const size_t sizes[] = { 2, 3, 5, 8, 12, 81, 128, 1024 };
     struct km_brute_rng g;
     enum km_algo algo = km_algo_of(state);
     double worst = 0.0, worst_spread = 0.0;
