@@ -61,8 +61,11 @@ void km_order_init(km_idx_t *order, size_t n);
  * if KM or EKM hits KM_MAX_ITER, which n + 2 steps never reach unless the
  * build lowers it (EIASC takes at most n steps per end). On error *out is
  * left untouched. Accuracy: |y - y_exact| <= max(1e-5, 4 n FLT_EPSILON)
- * max(|y_exact|, max |c_i|) as tested (docs/km.md). Reads c, lo, hi, order only; no state;
- * a few dozen bytes of stack. */
+ * max(|y_exact|, max |c_i|) as tested; consequents clustered far from 0
+ * (sorted ends of one sign within 2^21 floats) are summed relative to one
+ * of them, to max(1e-5, 4 n FLT_EPSILON) (c_max - c_min) + FLT_EPSILON
+ * |y_exact| (docs/km.md). Reads c, lo, hi, order only; no state; a few
+ * hundred bytes of stack at most. */
 int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out);
