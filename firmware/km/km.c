@@ -687,7 +687,9 @@ static int km_iterative(enum km_algo algo, const float *c, const float *lo,
         return IT2_E_INVAL;
     }
     if (km_ref(c, order, n) != 0.0f) {
-        return km_shifted(algo, c, lo, hi, order, n, NULL, out);
+        /* KM and EKM form all their sums; the firing's go unread. */
+        struct km_firing unread = { 0.0f, 0.0f };
+        return km_shifted(algo, c, lo, hi, order, n, &unread, out);
     }
     km_sum_all(c, 0.0f, lo, hi, n, &t);
     return km_reduce(algo, c, lo, hi, order, n, &t, 0.0f, 1, out);
