@@ -303,8 +303,9 @@ KM_HOT int km_iterate(const struct km_view *v, struct km_state *s,
  * default algorithm, so written out on locals. A vertex without firing
  * has no centroid to test and is crossed (only a box with every lo zero
  * has any). fired (a constant): the caller has sum lo > 0, so b > 0 from
- * the start and stays so (d = hi - lo >= 0, the sums checked finite), and
- * the hot copy need not test it per rule. */
+ * the start and stays so, rounding being monotone, even where lo exceeds
+ * hi by a rounding (docs/km.md, "Two copies of the walks"): the hot copy
+ * need not test it per rule. */
 KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y,
                      int fired)
 {
