@@ -144,7 +144,7 @@ bench-km-identity: $(FW_LIB) ## firmware/km against KM_REF=<rev>, bit for bit, o
 
 NET_ID_DIR := $(BENCH_DIR)/net-identity
 NET_ID_CONFIGS := "-DIT2_SETS=2" "-DIT2_SETS=3" "-DIT2_SETS=4" "-DIT2_SETS=5" \
-  "-DIT2_RULE_BASE=IT2_RULES_DIAGONAL" "-DKM_MAX_RULES=255"
+  "-DIT2_RULE_BASE=IT2_RULES_DIAGONAL" "-DKM_MAX_RULES=255" "-DKM_WITH_ITERATIVE=0"
 NET_ID_SRCS := firmware/km/km_sort.c firmware/net/it2_rules.c firmware/net/it2_set.c \
   firmware/common/it2_math.c firmware/common/it2_rng.c
 
