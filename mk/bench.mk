@@ -142,6 +142,22 @@ bench-km-identity: $(FW_LIB) ## firmware/km against KM_REF=<rev>, bit for bit, o
 	  tests/unit/support/km_brute.c $(KM_ID_DIR)/ref_km.o $(FW_LIB) -lm -o $(KM_ID_DIR)/km_identity
 	$(KM_ID_DIR)/km_identity $(KM_ID_CASES) $(KM_ID_FLAGS)
 
+# The error on clustered consequents, the tree's and KM_REF's km.c side by
+# side (docs/km.md, "Clustered consequents"): `make bench-km-cluster
+# KM_REF=<rev> [KM_CLUSTER_ARGS="centre spread n cases"]`.
+.PHONY: bench-km-cluster
+bench-km-cluster: $(FW_LIB) ## KM's error on clustered consequents (5 +- 3e-4, 1024 rules), the tree's and KM_REF's
+	@mkdir -p $(KM_ID_DIR)/ref/km
+	@git show $(KM_REF):firmware/km/km.c > $(KM_ID_DIR)/ref/km/km.c
+	@git show $(KM_REF):firmware/km/km.h > $(KM_ID_DIR)/ref/km/km.h
+	$(CC) -I$(KM_ID_DIR)/ref $(HOST_CFLAGS) -Dkm_interval=ref_km_interval \
+	  -Dkm_firing_sums=ref_km_firing_sums -Dkm_interval_fired=ref_km_interval_fired \
+	  -Dkm_firing_dots=ref_km_firing_dots -Dkm_interval_dotted=ref_km_interval_dotted -c \
+	  $(KM_ID_DIR)/ref/km/km.c -o $(KM_ID_DIR)/ref_km.o
+	$(CC) $(HOST_C99_CFLAGS) $(FW_INC) -Itests/unit -Itests/unit/support tests/bench/km_cluster.c \
+	  tests/unit/support/km_brute.c $(KM_ID_DIR)/ref_km.o $(FW_LIB) -lm -o $(KM_ID_DIR)/km_cluster
+	$(KM_ID_DIR)/km_cluster $(KM_CLUSTER_ARGS)
+
 NET_ID_DIR := $(BENCH_DIR)/net-identity
 NET_ID_CONFIGS := "-DIT2_SETS=2" "-DIT2_SETS=3" "-DIT2_SETS=4" "-DIT2_SETS=5" \
   "-DIT2_RULE_BASE=IT2_RULES_DIAGONAL" "-DKM_MAX_RULES=255" "-DKM_WITH_ITERATIVE=0"
