@@ -39,9 +39,11 @@
 #if defined(__GNUC__)
 #define KM_HOT static inline __attribute__((always_inline))
 #define KM_COLD static __attribute__((noinline))
+#define KM_SHARED static __attribute__((noinline))
 #else
 #define KM_HOT static inline
 #define KM_COLD static
+#define KM_SHARED static
 #endif
 
 /* Whole-box sums, in rule index order. */
@@ -65,6 +67,7 @@ struct km_view {
     size_t n;
     float err_a;    /* bound on the rounding error of a running a */
     float err_b;    /* bound on the rounding error of a running b */
+    float ref;      /* the consequents are read as c - ref (km_ref) */
 };
 
 /* A vertex of the firing box and its sums. */
@@ -99,6 +102,14 @@ KM_HOT size_t km_rule(const struct km_view *v, size_t p)
     return v->ord[(ptrdiff_t)p * v->step];
 }
 
+/* Consequent of rule i as the view sees it: shifted by ref (an exact
+ * subtraction, km_ref) and signed. With ref the constant 0 of the
+ * unshifted copies, c - 0 is c for every float and folds away. */
+KM_HOT float km_cv(const struct km_view *v, size_t i)
+{
+    return v->sgn * (v->c[i] - v->ref);
+}
+
 /* a and b of the vertex with switch point k, summed afresh. */
 KM_COLD void km_sums_at(struct km_view view, size_t k, float *a, float *b)
 {
@@ -109,7 +120,7 @@ KM_COLD void km_sums_at(struct km_view view, size_t k, float *a, float *b)
     for (size_t p = 0; p < v->n; p++) {
         size_t i = km_rule(v, p);
         float f = p < k ? v->hi[i] : v->lo[i];
-        sa += v->sgn * v->c[i] * f;
+        sa += km_cv(v, i) * f;
         sb += f;
     }
     *a = sa;
@@ -127,7 +138,7 @@ KM_COLD int km_gap_sign(struct km_view view, size_t k, float cs)
     for (size_t p = 0; p < v->n; p++) {
         size_t i = km_rule(v, p);
         float f = p < k ? v->hi[i] : v->lo[i];
-        g += f * (v->sgn * v->c[i] - cs);
+        g += f * (km_cv(v, i) - cs);
     }
     return (g > 0.0f) - (g < 0.0f);
 }
@@ -160,7 +171,7 @@ KM_HOT void km_walk_to(const struct km_view *v, struct km_state *s,
     for (size_t k = s->k; k < k0; k++) {
         size_t i = km_rule(v, k);
         float d = v->hi[i] - v->lo[i];
-        a += v->sgn * v->c[i] * d;
+        a += km_cv(v, i) * d;
         b += d;
     }
     s->a = a;
@@ -180,7 +191,7 @@ KM_HOT void km_walk_up(const struct km_view *v, struct km_state *s, float y)
 
     while (k < v->n) {
         size_t i = km_rule(v, k);
-        float ck = v->sgn * v->c[i];
+        float ck = km_cv(v, i);
         float d;
         if (!(ck < y)) {
             break;
@@ -231,7 +242,7 @@ KM_HOT int km_walk_down(const struct km_view *v, struct km_state *s,
 
     while (k > kmin) {
         size_t i = km_rule(v, k - 1);
-        float ck = v->sgn * v->c[i];
+        float ck = km_cv(v, i);
         float d = v->hi[i] - v->lo[i];
         float a1 = a - ck * d;
         float b1 = b - d;
@@ -289,8 +300,14 @@ KM_HOT int km_iterate(const struct km_view *v, struct km_state *s,
  * the centroid no longer exceeds the next consequent. Each test is taken
  * on the vertex where the rule in question takes lo, and the sums only
  * grow, so no test is ill-conditioned. Bounded by n. The hot loop of the
- * default algorithm, so written out on locals. */
-KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y)
+ * default algorithm, so written out on locals. A vertex without firing
+ * has no centroid to test and is crossed (only a box with every lo zero
+ * has any). fired (a constant): the caller has sum lo > 0, so b > 0 from
+ * the start and stays so, rounding being monotone, even where lo exceeds
+ * hi by a rounding (docs/km.md, "Two copies of the walks"): the hot copy
+ * need not test it per rule. */
+KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y,
+                     int fired)
 {
     const km_idx_t *q = v->ord;
     float a = s->a;
@@ -299,9 +316,9 @@ KM_HOT void km_eiasc(const struct km_view *v, struct km_state *s, float *y)
 
     for (; k < v->n; k++, q += v->step) {
         size_t i = *q;
-        float ck = v->sgn * v->c[i];
+        float ck = km_cv(v, i);
         float d;
-        if (b > 0.0f && a <= ck * b) {
+        if ((fired || b > 0.0f) && a <= ck * b) {
             break;
         }
         d = v->hi[i] - v->lo[i];
@@ -326,7 +343,7 @@ KM_HOT int km_two(const struct km_view *v, enum km_algo algo, float a0,
                   float sl0, float y0, float *y)
 {
     size_t i0 = km_rule(v, 0), i1 = km_rule(v, 1);
-    float c0 = v->sgn * v->c[i0], c1 = v->sgn * v->c[i1];
+    float c0 = km_cv(v, i0), c1 = km_cv(v, i1);
     float d0, a, b, peak, yk, a1, b1, gap, err;
 
     if (!(sl0 > 0.0f) ||
@@ -360,13 +377,14 @@ KM_HOT int km_two(const struct km_view *v, enum km_algo algo, float a0,
  * start, the centroid of the box's midpoint firing (signed); k_ekm: EKM's
  * starting switch point. */
 KM_HOT int km_side(const struct km_view *v, enum km_algo algo, float a0,
-                   float sl0, float y0, size_t k_ekm, float *y, size_t *k)
+                   float sl0, float y0, size_t k_ekm, int fired, float *y,
+                   size_t *k)
 {
     struct km_state s = { 0, a0, sl0, sl0 };
     int err = IT2_OK;
 
     if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
-        km_eiasc(v, &s, y);
+        km_eiasc(v, &s, y, fired);
     } else if (v->n == 2 && km_two(v, algo, a0, sl0, y0, y)) {
         s.k = 1;
     } else {
@@ -383,62 +401,37 @@ KM_HOT int km_side(const struct km_view *v, enum km_algo algo, float a0,
     return err;
 }
 
-/* EIASC needs only the all-lo vertex and the NOFIRE test. Two interleaved
- * partial sums halve the add latency chain of this pass, the one part of
- * every call that touches all n rules. */
-KM_HOT void km_sum_lo(const float *c, const float *lo, const float *hi,
-                      size_t n, struct km_sums *t)
-{
-    float slc0 = 0.0f, sl0 = 0.0f, sh0 = 0.0f;
-    float slc1 = 0.0f, sl1 = 0.0f, sh1 = 0.0f;
-    size_t i = 0;
-
-    for (; i + 1 < n; i += 2) {
-        slc0 += lo[i] * c[i];
-        sl0 += lo[i];
-        sh0 += hi[i];
-        slc1 += lo[i + 1] * c[i + 1];
-        sl1 += lo[i + 1];
-        sh1 += hi[i + 1];
-    }
-    if (i < n) {
-        slc0 += lo[i] * c[i];
-        sl0 += lo[i];
-        sh0 += hi[i];
-    }
-    t->slc = slc0 + slc1;
-    t->sl = sl0 + sl1;
-    t->sh = sh0 + sh1;
-    t->shc = 0.0f;
-    t->shac = 0.0f;
-}
-
-/* KM and EKM also start from the midpoint and bound their rounding. */
-KM_HOT void km_sum_all(const float *c, const float *lo, const float *hi,
-                       size_t n, struct km_sums *t)
+/* KM and EKM start from the midpoint and bound their rounding: every
+ * whole-box sum, of the consequents read as c - ref (km_ref; ref is the
+ * constant 0 unless shifted, and c - 0 folds to c). Two interleaved
+ * partial sums halve the add latency chain of this pass. */
+KM_HOT void km_sum_all(const float *c, float ref, const float *lo,
+                       const float *hi, size_t n, struct km_sums *t)
 {
     float slc0 = 0.0f, sl0 = 0.0f, shc0 = 0.0f, sh0 = 0.0f, sa0 = 0.0f;
     float slc1 = 0.0f, sl1 = 0.0f, shc1 = 0.0f, sh1 = 0.0f, sa1 = 0.0f;
     size_t i = 0;
 
     for (; i + 1 < n; i += 2) {
-        slc0 += lo[i] * c[i];
+        float c0 = c[i] - ref, c1 = c[i + 1] - ref;
+        slc0 += lo[i] * c0;
         sl0 += lo[i];
-        shc0 += hi[i] * c[i];
+        shc0 += hi[i] * c0;
         sh0 += hi[i];
-        sa0 += hi[i] * km_abs(c[i]);
-        slc1 += lo[i + 1] * c[i + 1];
+        sa0 += hi[i] * km_abs(c0);
+        slc1 += lo[i + 1] * c1;
         sl1 += lo[i + 1];
-        shc1 += hi[i + 1] * c[i + 1];
+        shc1 += hi[i + 1] * c1;
         sh1 += hi[i + 1];
-        sa1 += hi[i + 1] * km_abs(c[i + 1]);
+        sa1 += hi[i + 1] * km_abs(c1);
     }
     if (i < n) {
-        slc0 += lo[i] * c[i];
+        float c0 = c[i] - ref;
+        slc0 += lo[i] * c0;
         sl0 += lo[i];
-        shc0 += hi[i] * c[i];
+        shc0 += hi[i] * c0;
         sh0 += hi[i];
-        sa0 += hi[i] * km_abs(c[i]);
+        sa0 += hi[i] * km_abs(c0);
     }
     t->slc = slc0 + slc1;
     t->sl = sl0 + sl1;
@@ -461,9 +454,10 @@ KM_HOT int km_sums_finite(const struct km_sums *t)
 KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
                   const float *hi, const km_idx_t *order, size_t n,
                   const struct km_sums *t, float err_a, float err_b,
-                  float y0, int mirror, float *y, size_t *k)
+                  float y0, float ref, int mirror, int fired, float *y,
+                  size_t *k)
 {
-    struct km_view v = { c, lo, hi, order, 1, 1.0f, n, err_a, err_b };
+    struct km_view v = { c, lo, hi, order, 1, 1.0f, n, err_a, err_b, ref };
     /* EKM's starting points: n / 2.4 for the left end, n / 1.7 for the
      * right end, rounded; the mirror counts from the other end. */
     size_t k_ekm = (5u * n + 6u) / 12u;
@@ -478,7 +472,7 @@ KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
         y0 = -y0;
         k_ekm = n - (10u * n + 8u) / 17u;
     }
-    err = km_side(&v, algo, a0, t->sl, y0, k_ekm, y, k);
+    err = km_side(&v, algo, a0, t->sl, y0, k_ekm, fired, y, k);
     if (mirror) {
         *y = -*y;
         *k = n - *k;
@@ -486,10 +480,63 @@ KM_HOT int km_end(enum km_algo algo, const float *c, const float *lo,
     return err;
 }
 
-/* km_interval from the whole-box sums t, past the pass that formed them. */
+/* Both ends by km_end with nothing constant: one copy of the walks, for
+ * the calls off the hot path (km_shifted). */
+KM_COLD int km_end_any(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_sums *t, float err_a, float err_b,
+                       float y0, float ref, float *yl, size_t *l, float *yr,
+                       size_t *r)
+{
+    int err = IT2_OK;
+
+    for (int mirror = 0; mirror < 2 && err >= 0; mirror++) {
+        err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref,
+                     mirror, 0, mirror ? yr : yl, mirror ? r : l);
+    }
+    return err;
+}
+
+/* The ends into *out, shifted back by ref. Out of line, one copy for
+ * the hot and the generic reduction (the images' flash; a call per
+ * reduction). */
+KM_SHARED int km_finish(float yl, float yr, size_t l, size_t r, float ref,
+                        struct km_result *out)
+{
+    /* Both ends of a (near) point interval are the same average summed in
+     * two orders; keep y_l <= y_r against the last-ulp difference. Only
+     * firings outside 0 <= lo <= hi put the ends far apart in this order,
+     * and then yr - yl may overflow: refused, never an infinite end. */
+    if (yl > yr) {
+        yl = yl + 0.5f * (yr - yl);
+        yr = yl;
+    }
+    /* Shifted back: one rounding each, monotone, so y_l <= y_r stays. Not
+     * when unshifted, where y + 0 would turn a -0 end into +0. */
+    if (ref != 0.0f) {
+        yl += ref;
+        yr += ref;
+    }
+    /* One test for an overflow in the walks, in the mean above or in the
+     * shift: each keeps an infinity or NaN one (x + inf, inf - inf). */
+    if (!km_finite(yl) || !km_finite(yr)) {
+        return IT2_E_RANGE;
+    }
+    out->y_l = yl;
+    out->y_r = yr;
+    out->l = (km_idx_t)l;
+    out->r = (km_idx_t)r;
+    return IT2_OK;
+}
+
+/* km_interval from the whole-box sums t, past the pass that formed them,
+ * of the consequents read as c - ref; ref is added back to both ends.
+ * hot (a constant): both ends inlined and specialised, ref 0 and, for
+ * EIASC, sum lo > 0 (km_eiasc's fired); else km_end_any. */
 KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
                      const float *hi, const km_idx_t *order, size_t n,
-                     const struct km_sums *t, struct km_result *out)
+                     const struct km_sums *t, float ref, int hot,
+                     struct km_result *out)
 {
     float yl, yr, tol, err_a, err_b, y0;
     size_t l, r;
@@ -509,35 +556,22 @@ KM_HOT int km_reduce(enum km_algo algo, const float *c, const float *lo,
     err_a = tol * t->shac;
     err_b = tol * t->sh;
     y0 = algo == KM_ALGO_KM ? (t->slc + t->shc) / (t->sl + t->sh) : 0.0f;
-    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0, &yl,
-                 &l);
-    if (err < 0) {
-        return err;
-    }
-    err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 1, &yr,
-                 &r);
-    if (err < 0) {
-        return err;
-    }
-    if (!km_finite(yl) || !km_finite(yr)) {
-        return IT2_E_RANGE;
-    }
-    /* Both ends of a (near) point interval are the same average summed in
-     * two orders; keep y_l <= y_r against the last-ulp difference. Only
-     * firings outside 0 <= lo <= hi put the ends far apart in this order,
-     * and then yr - yl may overflow: refused, never an infinite end. */
-    if (yl > yr) {
-        yl = yl + 0.5f * (yr - yl);
-        if (!km_finite(yl)) {
-            return IT2_E_RANGE;
+    if (hot) {
+        err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0.0f, 0,
+                     1, &yl, &l);
+        if (err < 0) {
+            return err;
         }
-        yr = yl;
+        err = km_end(algo, c, lo, hi, order, n, t, err_a, err_b, y0, 0.0f, 1,
+                     1, &yr, &r);
+    } else {
+        err = km_end_any(algo, c, lo, hi, order, n, t, err_a, err_b, y0, ref,
+                         &yl, &l, &yr, &r);
     }
-    out->y_l = yl;
-    out->y_r = yr;
-    out->l = (km_idx_t)l;
-    out->r = (km_idx_t)r;
-    return IT2_OK;
+    if (err < 0) {
+        return err;
+    }
+    return km_finish(yl, yr, l, r, ref, out);
 }
 
 /* The algorithms built run from this one to EIASC: all three, or EIASC
@@ -554,24 +588,136 @@ KM_HOT int km_args_bad(enum km_algo algo, const float *c, const float *lo,
            ((unsigned)algo - KM_FIRST_ALGO > (unsigned)KM_ALGO_EIASC - KM_FIRST_ALGO);
 }
 
+/* Clustered consequents are summed relative to a reference c_ref of
+ * theirs, when both ends of the sorted consequents have one sign and lie
+ * within this many floats of each other (the distance of their bit
+ * patterns): then max |c| <= 1.29 min |c|, and c - c_ref keeps the terms
+ * of the sums at the size of the spread. Otherwise the spread is at least
+ * 0.133 min |c| (or the signs differ, and max |c| <= the spread), so
+ * unshifted terms are within 8.6 spreads: docs/km.md, "Clustered
+ * consequents". */
+#define KM_SHIFT_ULPS 0x200000u
+
+/* km_clustered: c[order[0]] and c[order[n - 1]] share a sign and are
+ * within KM_SHIFT_ULPS floats; km_ref: the reference c_ref then,
+ * c[order[n / 2]] (a middle one), else 0 for none. Then every c_i and c_ref are multiples of the
+ * float spacing u at the smaller end, at most 2^22 u apart (the range
+ * spans at most two binades), so c_i - c_ref is a float: the subtraction
+ * is exact, and the shifted problem is an ordinary one with the same order
+ * and ties, to which every decision and bound applies unchanged. The
+ * result moves exactly with c, so only the final y + c_ref rounds. Read
+ * from the bits (two loads, integer tests), since every call pays it. A
+ * NaN or infinity may pass: it reaches a sum, RANGE as unshifted. */
+KM_HOT int km_clustered(const float *c, const km_idx_t *order, size_t n)
+{
+    uint32_t u0, u1;
+
+    memcpy(&u0, &c[order[0]], sizeof u0);
+    memcpy(&u1, &c[order[n - 1]], sizeof u1);
+    /* Sign-magnitude bits: same sign, and |u1 - u0| <= KM_SHIFT_ULPS as
+     * one unsigned comparison (the difference wraps for negatives). */
+    return ((u0 ^ u1) & 0x80000000u) == 0u &&
+           u1 - u0 + KM_SHIFT_ULPS <= 2u * KM_SHIFT_ULPS;
+}
+
+KM_HOT float km_ref(const float *c, const km_idx_t *order, size_t n)
+{
+    /* One rule is not shifted: its centroid is c within a rounding either
+     * way, and unshifted KM keeps the switch point of that tie (0 or 1)
+     * that the golden vectors hold. */
+    return n > 1 && km_clustered(c, order, n) ? c[order[n / 2]] : 0.0f;
+}
+
+/* sum lo (c - ref) of one row, in km_firing_dots' order and association
+ * (even and odd rules apart, the last of an odd n with the even ones, the
+ * two added last). ref is 0 but on the shifted path (km_shifted), and
+ * c - 0 is c. Out of line, one copy: none of its callers is the
+ * network's hot path (km_firing_dots runs it past five rows only). */
+KM_COLD void km_dots_row(const float *c, float ref, const float *lo, size_t n,
+                        float *slc)
+{
+    float even = 0.0f, odd = 0.0f;
+    size_t i = 0;
+
+    for (; i + 1 < n; i += 2) {
+        even += lo[i] * (c[i] - ref);
+        odd += lo[i + 1] * (c[i + 1] - ref);
+    }
+    if (i < n) {
+        even += lo[i] * (c[i] - ref);
+    }
+    *slc = even + odd;
+}
+
+/* Any algorithm, ref = km_ref (0 for none): the whole-box sums and
+ * the walks of c - ref, the result shifted back. One out-of-line copy,
+ * generic in everything: clustered consequents, EIASC on a box with
+ * every lo zero, and km_interval's EIASC (the flash of the images, which
+ * have one such call per learning step, on the training path). With ref
+ * 0 it gives the hot path's bits: c - 0 is c, and b > 0 is tested where
+ * the hot copy knows it. EIASC takes its firing sums from f
+ * (km_firing_sums' bits, whichever entry point). */
+KM_COLD int km_shifted(enum km_algo algo, const float *c, const float *lo,
+                       const float *hi, const km_idx_t *order, size_t n,
+                       const struct km_firing *f, struct km_result *out)
+{
+    struct km_sums t;
+    float ref = km_ref(c, order, n);
+
+    if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
+        km_dots_row(c, ref, lo, n, &t.slc);
+        t.sl = f->sl;
+        t.sh = f->sh;
+        t.shc = 0.0f;
+        t.shac = 0.0f;
+    } else {
+        km_sum_all(c, ref, lo, hi, n, &t);
+    }
+    return km_reduce(algo, c, lo, hi, order, n, &t, ref, 0, out);
+}
+
+/* KM and EKM (and an unknown algo: INVAL), which take no firing sums. */
+static int km_iterative(enum km_algo algo, const float *c, const float *lo,
+                        const float *hi, const km_idx_t *order, size_t n,
+                        struct km_result *out)
+{
+    struct km_sums t;
+
+    if (!KM_WITH_ITERATIVE || algo == KM_ALGO_EIASC ||
+        km_args_bad(algo, c, lo, hi, order, n, out)) {
+        return IT2_E_INVAL;
+    }
+    if (km_ref(c, order, n) != 0.0f) {
+        /* KM and EKM form all their sums; the firing's go unread. */
+        struct km_firing unread = { 0.0f, 0.0f };
+        return km_shifted(algo, c, lo, hi, order, n, &unread, out);
+    }
+    km_sum_all(c, 0.0f, lo, hi, n, &t);
+    return km_reduce(algo, c, lo, hi, order, n, &t, 0.0f, 1, out);
+}
+
+/* EIASC: km_firing_sums, then km_shifted (with ref 0 unless clustered):
+ * the same bits as km_interval_fired, and no copy of the walks of its
+ * own (the images' flash). */
 int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out)
 {
-    struct km_sums t;
+    struct km_firing f;
 
+    if (algo != KM_ALGO_EIASC) {
+        return km_iterative(algo, c, lo, hi, order, n, out);
+    }
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
     }
-    if (algo == KM_ALGO_EIASC || !KM_WITH_ITERATIVE) {
-        km_sum_lo(c, lo, hi, n, &t);
-    } else {
-        km_sum_all(c, lo, hi, n, &t);
-    }
-    return km_reduce(algo, c, lo, hi, order, n, &t, out);
+    km_firing_sums(lo, hi, n, &f);
+    return km_shifted(algo, c, lo, hi, order, n, &f, out);
 }
 
-/* km_sum_lo's sums of lo and hi, in its order and association. */
+/* Sums of lo and of hi, even and odd rules apart (the last of an odd n
+ * with the even ones), the two added last: the association of
+ * km_dots_row, so that EIASC's whole-box sums are those of one pass. */
 void km_firing_sums(const float *lo, const float *hi, size_t n,
                     struct km_firing *f)
 {
@@ -599,8 +745,7 @@ void km_firing_sums(const float *lo, const float *hi, size_t n,
 #define KM_DOT_ROWS 5u
 
 /* sum lo c of KM_DOT_ROWS rows, row j at c + j * stride, into slc[j]: for
- * every row km_sum_lo's order and association (even and odd rules apart,
- * the last of an odd n with the even ones, the two added last). */
+ * every row km_dots_row's order and association. */
 KM_HOT void km_dots_rows(const float *c, size_t stride, const float *lo, size_t n,
                          float *slc)
 {
@@ -638,22 +783,6 @@ KM_HOT void km_dots_rows(const float *c, size_t stride, const float *lo, size_t 
     slc[4] = e4 + o4;
 }
 
-/* The same for one row. */
-KM_HOT void km_dots_row(const float *c, const float *lo, size_t n, float *slc)
-{
-    float even = 0.0f, odd = 0.0f;
-    size_t i = 0;
-
-    for (; i + 1 < n; i += 2) {
-        even += lo[i] * c[i];
-        odd += lo[i + 1] * c[i + 1];
-    }
-    if (i < n) {
-        even += lo[i] * c[i];
-    }
-    *slc = even + odd;
-}
-
 void km_firing_dots(const float *c, size_t stride, size_t m, const float *lo, size_t n,
                     float *slc)
 {
@@ -663,13 +792,13 @@ void km_firing_dots(const float *c, size_t stride, size_t m, const float *lo, si
         km_dots_rows(c + j * stride, stride, lo, n, slc + j);
     }
     for (; j < m; j++) {
-        km_dots_row(c + j * stride, lo, n, slc + j);
+        km_dots_row(c + j * stride, 0.0f, lo, n, slc + j);
     }
 }
 
 /* EIASC's one pass over every rule with its output-independent sums taken
- * from f: sum lo c alone, in km_sum_lo's order. The rest is km_interval's
- * EIASC, so the same bits. */
+ * from f: sum lo c alone, in km_firing_dots' order. The rest is
+ * km_interval_dotted. */
 int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
                       const float *hi, const km_idx_t *order, size_t n,
                       const struct km_firing *f, struct km_result *out)
@@ -677,27 +806,36 @@ int km_interval_fired(enum km_algo algo, const float *c, const float *lo,
     float slc = 0.0f;
 
     if (algo == KM_ALGO_EIASC && f != NULL && !km_args_bad(algo, c, lo, hi, order, n, out)) {
-        km_dots_row(c, lo, n, &slc);
+        km_dots_row(c, 0.0f, lo, n, &slc);
     }
     return km_interval_dotted(algo, c, lo, hi, order, n, f, slc, out);
 }
 
+/* The network's hot path: EIASC from the sums given, specialised for
+ * unshifted consequents and sum lo > 0; anything else goes to km_shifted,
+ * whose sum lo (c - ref) replaces slc. */
 int km_interval_dotted(enum km_algo algo, const float *c, const float *lo,
                        const float *hi, const km_idx_t *order, size_t n,
                        const struct km_firing *f, float slc, struct km_result *out)
 {
     struct km_sums t;
 
-    if (algo != KM_ALGO_EIASC || f == NULL) {
-        return f == NULL ? IT2_E_INVAL : km_interval(algo, c, lo, hi, order, n, out);
+    if (f == NULL) {
+        return IT2_E_INVAL;
+    }
+    if (algo != KM_ALGO_EIASC) {
+        return km_iterative(algo, c, lo, hi, order, n, out);
     }
     if (km_args_bad(algo, c, lo, hi, order, n, out)) {
         return IT2_E_INVAL;
+    }
+    if (km_clustered(c, order, n) || !(f->sl > 0.0f)) {
+        return km_shifted(KM_ALGO_EIASC, c, lo, hi, order, n, f, out);
     }
     t.slc = slc;
     t.sl = f->sl;
     t.sh = f->sh;
     t.shc = 0.0f;
     t.shac = 0.0f;
-    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, out);
+    return km_reduce(KM_ALGO_EIASC, c, lo, hi, order, n, &t, 0.0f, 1, out);
 }
