@@ -281,8 +281,39 @@ def report(a):
             r["wall_s"], r["cpu_s"]))
     with open(os.path.join(a.out, "comparison.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+    with open(os.path.join(a.out, "compact.md"), "w") as f:
+        f.write(compact(rows) + "\n")
     print("\n".join(lines))
     plot(curves, os.path.join(a.out, "curves.png"))
+
+
+def compact(rows):
+    """One line per map and algorithm: both budgets side by side."""
+    by = {}
+    for r in rows:
+        by.setdefault((r["map"], r["algo"]), {})[r["budget"]] = r
+    order = ["it2fnn-q", "fnn-q81", "bp-q", "stream-q", "dqn-default", "ppo-default",
+             "dqn-tuned", "ppo-tuned"]
+    out = ["| map | algorithm | at the goal, 1 x | 10 x | Fisher p vs IT2FNN-Q (1 x; 10 x) | "
+           "path / shortest (1 x) | steps to the first greedy goal (median) | CPU s per 1 x |",
+           "|---|---|---|---|---|---|---|---|"]
+
+    def cell(r):
+        return "-" if r is None else "%d/%d (%.2f-%.2f)" % (r["goals"], r["seeds"], r["lo"], r["hi"])
+
+    def pv(r):
+        return "-" if r is None or r["p_vs_it2fnn_q"] is None else "%.2g" % r["p_vs_it2fnn_q"]
+    for (m, algo) in sorted(by, key=lambda k: (k[0], order.index(k[1]) if k[1] in order else 99)):
+        b = by[(m, algo)]
+        one, ten = b.get(1), b.get(10)
+        ref = one or ten
+        out.append("| %s | %s | %s | %s | %s; %s | %s | %s | %s |" % (
+            m, LABEL.get(algo, algo), cell(one), cell(ten), pv(one), pv(ten),
+            "-" if not one or one["path_ratio_median"] is None else "%.2f" % one["path_ratio_median"],
+            "-" if ref["first_goal_steps_median"] is None else "{:,}".format(
+                int(ref["first_goal_steps_median"])),
+            "-" if not one else "%.1f" % one["cpu_s"]))
+    return "\n".join(out)
 
 
 def plot(curves, path):
