@@ -85,6 +85,11 @@ $(MCU)/obj/$(BOARD_DIR)/%.o: $(BOARD_DIR)/%.S | mcu-deps
 	@mkdir -p $(@D)
 	$(MCU_CC) $(BOARD_CPU) -c $< -o $@
 
+# What every Cortex-M4F board shares (hal/mcu/cortex-m4/: the reset).
+$(MCU)/obj/hal/mcu/cortex-m4/%.o: hal/mcu/cortex-m4/%.S | mcu-deps
+	@mkdir -p $(@D)
+	$(MCU_CC) $(BOARD_CPU) -c $< -o $@
+
 $(MCU_FW_LIB): $(MCU_FW_OBJS)
 	@mkdir -p $(@D)
 	rm -f $@ && $(MCU_AR) rcs $@ $^

@@ -8,7 +8,8 @@
 # sectors 10 and 11, flash.c, chip.c, link.ld), which `make flash`
 # programs.
 BOARD_CPU   := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
-ND2_COMMON  := $(addprefix $(BOARD_DIR)/,board.c iwdg.c rcc.c startup.S tick.c uart.c)
+ND2_COMMON  := $(addprefix $(BOARD_DIR)/,board.c iwdg.c rcc.c tick.c uart.c) \
+               hal/mcu/cortex-m4/startup.S
 BOARD_SRCS  := $(ND2_COMMON) $(BOARD_DIR)/qemu.c
 BOARD_LD    := $(BOARD_DIR)/link-qemu.ld
 BOARD_CHIP_SRCS := $(ND2_COMMON) $(BOARD_DIR)/chip.c $(BOARD_DIR)/flash.c

@@ -1,9 +1,10 @@
-/* Reset for the Cortex-M4F of mps2-an386: FPU on before the first float
- * instruction (any C code may use the FP registers, even to copy
- * structs), stack painted for the high-water mark, .data copied, .bss
- * zeroed, main, then board_exit with main's result. Plain loops in
+/* Reset for a Cortex-M4F (every board of hal/mcu/boards): FPU on before
+ * the first float instruction (any C code may use the FP registers, even
+ * to copy structs), stack painted for the high-water mark, .data copied,
+ * .bss zeroed, main, then board_exit with main's result. Plain loops in
  * assembly, so the compiler cannot turn them into memcpy/memset calls
- * that would run before .data exists. */
+ * that would run before .data exists. A board's clocks are set up later,
+ * in its board_init; its linker script names the symbols used here. */
     .syntax unified
     .cpu cortex-m4
     .thumb
