@@ -2,13 +2,11 @@
 // stop here: a C caller gets NULL or -1.
 #include "include/it2sim.h"
 
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "command.hpp"
 #include "config.hpp"
@@ -32,11 +30,6 @@ void copy_error(const std::string& line, char* err, size_t cap)
     if (err && cap > 0) {
         std::snprintf(err, cap, "%s", line.c_str());
     }
-}
-
-bool speed_ok(float s)
-{
-    return std::isfinite(s) && std::fabs(s) <= kMaxWheelSpeed;
 }
 
 }  // namespace

@@ -5,14 +5,10 @@
 
 namespace it2sim {
 
-namespace {
-
 bool speed_ok(double s)
 {
     return std::isfinite(s) && std::fabs(s) <= kMaxWheelSpeed;
 }
-
-}  // namespace
 
 Command check_command(float left_mps, float right_mps, float reward, int32_t seq,
                       Refusals* refusals)

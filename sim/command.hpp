@@ -23,6 +23,9 @@ struct Refusals {
 
 constexpr double kMaxWheelSpeed = 10.0;  // m/s
 
+// A wheel speed a command may carry: finite, |s| <= kMaxWheelSpeed.
+bool speed_ok(double s);
+
 // The command that answers frame seq: the speeds when both are finite and
 // within kMaxWheelSpeed, else a stop; the reward when finite, else 0. The
 // first refusal of each kind is reported on stderr, all are counted.
