@@ -68,13 +68,13 @@ TESTS_UNIT := $(UNIT_BINS) tests/check_no_heap.sh
 TESTS_SIL  :=
 TESTS_MCU  :=
 
-# Debian package groups of tools/deps.sh each tier needs.
+# Debian package groups of scripts/deps.sh each tier needs.
 DEPS_SIL := test viz
 DEPS_MCU := test mcu
 
 # Paths the tests read from the environment, so BUILD= holds for them too.
 RUN_TESTS = IT2_FW_LIB=$(FW_LIB) IT2NAV_BIN=$(abspath $(HOST)/it2nav) \
-	TEST_LOG_DIR=$(HOST)/test-logs tools/run-tests
+	TEST_LOG_DIR=$(HOST)/test-logs scripts/run-tests
 
 .PHONY: help host clean deps deps-unit deps-sil deps-mcu
 .PHONY: test test-unit test-sil test-mcu
@@ -87,15 +87,15 @@ help: ## list the targets
 
 # Every group the tests use, in one call: one `apt-get update` at most.
 deps: ## install the Debian packages the tests need (only those missing)
-	@tools/deps.sh test mcu viz
+	@scripts/deps.sh test mcu viz
 
 # The unit tier never asks for root: without its packages it says which.
 deps-unit:
-	@tools/deps.sh --no-sudo unit
+	@scripts/deps.sh --no-sudo unit
 deps-sil:
-	@tools/deps.sh $(DEPS_SIL)
+	@scripts/deps.sh $(DEPS_SIL)
 deps-mcu:
-	@tools/deps.sh $(DEPS_MCU)
+	@scripts/deps.sh $(DEPS_MCU)
 
 host: $(FW_LIB) $(HOST)/it2nav ## build the host tree into build/host/
 
@@ -124,7 +124,7 @@ $(HOST)/tests/%: $(HOST)/obj/tests/unit/%.o $(SUPPORT_OBJS) $(FAKE_LIB) $(FW_LIB
 	$(CC) $^ $(FAKE_LIB) -o $@ -lcmocka -lm
 
 test: deps ## build and run every test (the three tiers); ends with "N passed, N failed"
-	@$(MAKE) --no-print-directory test-build
+	@$(MAKE) --no-print-directory it2 test-build
 	@$(RUN_TESTS) $(TESTS)
 
 test-unit: deps-unit ## the CMocka suites and host checks only: seconds, no root, no venv, no QEMU
@@ -146,6 +146,7 @@ clean: ## remove build/
 # define (variables read while parsing: prerequisites, := and +=).
 #   version  the build's version header; VERSION_INC
 #   lcm    the LCM toolchain (venv, lcm-gen) and its flags; generated types
+#   it2    the Python package it2lab and its command build/venv/bin/it2
 #   cli    the command line build/host/it2nav; CLI_CFLAGS, CLI_LDLIBS
 #   host   the host HAL and LCM codecs, appended to the command line
 #   sim    the simulator $(SIM), its library $(SIM_LIB) and the SIL suite
@@ -164,7 +165,7 @@ clean: ## remove build/
 #   bench  `make bench` (uses sim-bench)
 #   fuzz   `make fuzz`, the libFuzzer targets; their smoke runs in the tiers
 #   asan   `make test-asan`, the unit and SIL tiers under ASan and UBSan
-MK_FRAGMENTS := version lcm cli host sim inproc env net mcu consts paper viz gym viewers drl run bench fuzz asan soak lint
+MK_FRAGMENTS := version lcm it2 cli host sim inproc env net mcu consts paper viz gym viewers drl run bench fuzz asan soak lint
 include $(MK_FRAGMENTS:%=mk/%.mk)
 # A new fragment goes in the list above, in its place: never left out.
 MK_UNLISTED := $(filter-out $(MK_FRAGMENTS:%=mk/%.mk),$(wildcard mk/*.mk))

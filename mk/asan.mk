@@ -22,7 +22,7 @@
 # its dynamic-type check loads a vptr through a null register, so every
 # message the simulator received crashed it, reported first as `member
 # access within null pointer`. The Python tools run the sanitized
-# programs: the runners have their paths, tools/experiment and the viz kit
+# programs: the runners have their paths, it2 and the viz kit
 # IT2_BUILD.
 
 ASAN_BUILD := build/asan
@@ -42,6 +42,7 @@ ASAN_ENV   := ASAN_OPTIONS=detect_leaks=1:detect_stack_use_after_return=1:strict
 test-asan: deps-unit deps-sil ## the unit and SIL tiers built with ASan and UBSan (gcc) in build/asan/; ends with "N passed, N failed"
 	@mkdir -p $(ASAN_BUILD) && echo '$(ASAN_FLAGS)' | cmp -s - $(ASAN_BUILD)/.san-flags || \
 	  { rm -rf $(ASAN_BUILD)/host && echo '$(ASAN_FLAGS)' > $(ASAN_BUILD)/.san-flags; }
+	@$(MAKE) --no-print-directory it2
 	@$(MAKE) --no-print-directory BUILD=$(ASAN_BUILD) VENV=$(VENV) SAN_FLAGS='$(ASAN_FLAGS)' asan-tests
 
 # Run by test-asan in its own build (BUILD, SAN_FLAGS given).

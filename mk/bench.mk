@@ -62,9 +62,8 @@ $(BENCH_PINGPONG): tests/bench/lcm_pingpong.c $(LCM_STAMP)
 	$(CC) $(HOST_C99_CFLAGS) $(LCM_CFLAGS) $< $(LCM_LIBS) -o $@
 
 # PyIT2FLS, the Python KM the bench compares against, in the project's venv
-# (never the system's); a stamp of our own.
-PYIT2FLS_VERSION := 0.9
-PYIT2FLS_STAMP   := $(VENV)/.pyit2fls-$(PYIT2FLS_VERSION).stamp
+# (never the system's): the bench extra of it2lab; a stamp of our own.
+PYIT2FLS_STAMP   := $(VENV)/.it2-bench.stamp
 
 # The rule-count rows: firmware/net, firmware/km and the math and PRNG of
 # firmware/common (the sources mk/net.mk's variants use) built once per
@@ -123,8 +122,8 @@ bench: bench-build ## time KM (against a textbook KM and PyIT2FLS), each agent's
 	  $(BENCH_GYM_JSON) \
 	  $(BENCH_SYSTEM_JSON)
 
-$(PYIT2FLS_STAMP): $(LCM_STAMP)
-	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input 'pyit2fls==$(PYIT2FLS_VERSION)'
+$(PYIT2FLS_STAMP): tools/pyproject.toml $(IT2_STAMP)
+	@$(IT2_PIP) -e 'tools[$(IT2_EXTRAS),bench]'
 	@$(VENV_PY) -c 'import pyit2fls' || \
 	  { echo "error: bench.mk: pyit2fls not importable after pip install" >&2; exit 1; }
 	@touch $@

@@ -52,10 +52,10 @@ FUZZ_RUNNER  := tests/fuzz/run-fuzz
 .PHONY: fuzz fuzz-build fuzz-seeds fuzz-deps fuzz-deps-unit
 
 fuzz-deps:
-	@tools/deps.sh fuzz
+	@scripts/deps.sh fuzz
 # The unit tier never asks for root (Makefile, deps-unit).
 fuzz-deps-unit:
-	@tools/deps.sh --no-sudo fuzz
+	@scripts/deps.sh --no-sudo fuzz
 
 fuzz: fuzz-deps ## libFuzzer targets into build/fuzz/, each run FUZZ_SECONDS (10); prints `Done N runs` per target
 	@$(MAKE) --no-print-directory $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
@@ -157,7 +157,7 @@ $(FUZZ_DIR)/obj/tests/fuzz/map/fuzz_map.o: tests/fuzz/map/fuzz_map.cpp
 $(FUZZ_DIR)/fuzz_map: $(FUZZ_DIR)/obj/tests/fuzz/map/fuzz_map.o $(FUZZ_MAP_OBJS)
 	$(FUZZ_CXX) $(FUZZ_LINK) $^ -o $@ -lbox2d
 
-# ---- smoke runs in `make test` (CMocka-like lines, tools/run-tests) ----
+# ---- smoke runs in `make test` (CMocka-like lines, scripts/run-tests) ----
 
 FUZZ_SMOKE_UNIT := $(FUZZ_DIR)/tests/fuzz-smoke
 FUZZ_SMOKE_SIL  := $(FUZZ_DIR)/tests/fuzz-smoke-lcm

@@ -2,7 +2,7 @@
 # codecs it uses, linked into build/host/it2nav for `it2nav run`. After
 # lcm.mk (the LCM variables) and cli.mk (CLI_CFLAGS, CLI_LDLIBS). The
 # messages' HMAC-SHA-256 tags are OpenSSL's libcrypto (Debian libssl-dev,
-# tools/deps.sh's test group): only here and in it2sim's LCM link, never in
+# scripts/deps.sh's test group): only here and in it2sim's LCM link, never in
 # hal/inproc, the simulator's library or the learning environment.
 
 HOSTHAL_SRCS := $(sort $(wildcard hal/host/*.c))

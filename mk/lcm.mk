@@ -10,12 +10,15 @@
 #   LCM_STAMP    order after this to have the venv and liblcm in place
 #   LCM_C_DIR    LCM_C_SRCS LCM_C_HDRS    lcm-gen -c --c-no-pubsub output
 #   LCM_CPP_DIR  LCM_CPP_HDRS             lcm-gen --cpp (include <it2nav/x.hpp>)
-#   LCM_PY_DIR   LCM_PY_STAMP             lcm-gen --python; put LCM_PY_DIR on PYTHONPATH
+#   LCM_PY_DIR   LCM_PY_STAMP             lcm-gen --python (the venv finds them: mk/it2.mk)
 #   LCM_JAR      lcm.jar;  LCM_TYPES_JAR  our types compiled against it
 #   VENV_PY      the venv's python (has `import lcm`)
 
 PYTHON      ?= python3
-LCM_VERSION := 1.5.3
+# The lcm pin of tools/pyproject.toml (its base dependency): the C build
+# needs the wheel before the package is installed.
+LCM_PIN     := $(shell sed -n 's/.*"\(lcm==[0-9.]*\)".*/\1/p' tools/pyproject.toml)
+$(if $(LCM_PIN),,$(error lcm.mk: no "lcm==VERSION" in tools/pyproject.toml))
 LCM_PACKAGE := it2nav
 
 # The venv is made from $(PYTHON), so its site-packages path follows that
@@ -27,7 +30,7 @@ VENV_PY     := $(VENV)/bin/python
 LCM_PREFIX  := $(VENV)/lib/python$(LCM_PYVER)/site-packages
 LCM_GEN     := $(LCM_PREFIX)/bin/lcm-gen
 LCM_JAR     := $(LCM_PREFIX)/share/java/lcm.jar
-LCM_STAMP   := $(VENV)/.lcm-$(LCM_VERSION).stamp
+LCM_STAMP   := $(VENV)/.$(LCM_PIN).stamp
 
 LCM_GLIB_CFLAGS := $(shell pkg-config --cflags glib-2.0 2>/dev/null)
 LCM_GLIB_LIBS   := $(shell pkg-config --libs glib-2.0 2>/dev/null)
@@ -63,7 +66,7 @@ lcm-types: $(LCM_C_SRCS) $(LCM_C_HDRS) $(LCM_CPP_HDRS) $(LCM_PY_STAMP) ## genera
 $(LCM_STAMP):
 	@mkdir -p $(VENV)
 	@[ -x $(VENV_PY) ] || $(PYTHON) -m venv $(VENV)
-	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input 'lcm==$(LCM_VERSION)'
+	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input '$(LCM_PIN)'
 	@[ -x $(LCM_GEN) ] || { echo "error: lcm.mk: $(LCM_GEN) missing after pip install" >&2; exit 1; }
 	@touch $@
 
@@ -93,4 +96,4 @@ $(LCM_TYPES_JAR): $(LCM_TYPES) $(LCM_STAMP)
 	@jar cf $@ -C $(LCM_JAVA_DIR)/classes .
 
 lcm-net: ## make LCM multicast work on loopback (adds a route if none)
-	@tools/lcm-net
+	@scripts/lcm-net

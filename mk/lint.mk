@@ -1,6 +1,6 @@
 # `make lint`: static analysis of firmware/, hal/ and sim/, one verdict line
 # per tool, non-zero on any finding (docs/reliability.md, "Static
-# analysis"). Installs what it needs (tools/deps.sh test mcu lint).
+# analysis"). Installs what it needs (scripts/deps.sh test mcu lint).
 #
 #   cppcheck            every tree, in each configuration the Makefile
 #                       builds: the firmware as the host library, the MCU
@@ -126,9 +126,9 @@ LINT_INPUTS := $(LCM_C_HDRS) $(LCM_CPP_HDRS)
 .PHONY: lint lint-deps lint-deps-sil lint-inputs lint-plan-force
 
 lint-deps:
-	@tools/deps.sh test mcu lint
+	@scripts/deps.sh test mcu lint
 lint-deps-sil:
-	@tools/deps.sh lint
+	@scripts/deps.sh lint
 
 lint: lint-deps ## cppcheck, gcc -fanalyzer (host and MCU), clang --analyze on firmware/, hal/, sim/; one line per tool, fails on any finding
 	@$(MAKE) --no-print-directory lint-inputs
@@ -143,7 +143,7 @@ $(LINT_PLAN): lint-plan-force
 	@cmp -s $@.new $@ && rm -f $@.new || mv $@.new $@
 lint-plan-force:
 
-# ---- in `make test` (CMocka-like lines, tools/run-tests) ----
+# ---- in `make test` (CMocka-like lines, scripts/run-tests) ----
 LINT_TEST_SIL := $(LINT_DIR)/tests/lint
 LINT_TEST_MCU := $(LINT_DIR)/tests/lint-mcu
 

@@ -1,6 +1,6 @@
 # Reproducing the paper (docs/results.md): the sweep of algorithms x seeds x
-# maps x noise (tools/sweep), its summary, the shortest paths (tools/planner)
-# and the figures (tools/figures). Neither the sweep nor the figures is part
+# maps x noise (it2 sweep), its summary, the shortest paths (it2 planner)
+# and the figures (it2 figures). Neither the sweep nor the figures is part
 # of `make test`; tests/paper/ (in TESTS_SIL) is their smoke test.
 #
 #   make sweep     3 algorithms x SEEDS on MAPS, noise SWEEP_NOISE, then
@@ -16,7 +16,7 @@
 #
 # `make sweep SWEEP_ENGINE=ray [RAY_ADDRESS=HOST:6379]` runs each experiment
 # as a task on a Ray cluster (a local Ray instance without RAY_ADDRESS);
-# `make ray` installs Ray (pinned) into build/venv, with a stamp of its own,
+# `make ray` installs Ray (the ray extra) into build/venv, a stamp of its own,
 # needed only by that engine and by the smoke suite: `make run` and `make
 # test-unit` never install it (docs/results.md, "Sweeps on a cluster").
 
@@ -36,63 +36,51 @@ SWEEP_ENGINE ?= local
 RAY_ADDRESS ?=
 PAPER_DOC   := docs/results.md
 
-# matplotlib and friends: the same pinned list as the viz fragment when it
-# is there (tools/viz/requirements.txt), else the same top-level pins; a
-# stamp of our own, so neither fragment's stamp decides for the other.
-PAPER_PY_PINS  := matplotlib==3.11.2 numpy==2.4.6 pillow==13.0.0 scipy==1.17.1
-PAPER_PY_REQS  := $(wildcard tools/viz/requirements.txt)
-PAPER_PY_STAMP := $(VENV)/.paper-py.stamp
+# matplotlib, numpy, scipy: the paper extra, in IT2_EXTRAS (mk/it2.mk).
+PAPER_PY_STAMP := $(IT2_STAMP)
 
-# Ray for tools/sweep --engine ray: the wheel carries its own binaries
-# (raylet, GCS); core Ray only (no dashboard extras).
-RAY_VERSION := 2.60.0
-RAY_STAMP   := $(VENV)/.ray-$(RAY_VERSION).stamp
+# Ray for it2 sweep --engine ray: the ray extra (its wheel carries raylet
+# and GCS), added to the venv's it2lab.
+RAY_STAMP   := $(VENV)/.it2-ray.stamp
 
 PAPER_JOBS  = $(if $(JOBS),--jobs $(JOBS))
 SWEEP_RAY   = $(filter ray,$(SWEEP_ENGINE))
 PAPER_ENGINE = $(if $(SWEEP_RAY),--engine ray $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS)))
 PAPER_TEST  := $(HOST)/tests/paper-tests
-PAPER_SRCS  := $(sort $(wildcard tools/paper/*.py tests/paper/*.py)) tools/sweep tools/planner tools/figures tools/mapgen tools/curriculum tools/zeroshot
+PAPER_SRCS  := $(sort $(wildcard tools/it2lab/study/*.py tools/it2lab/common/*.py tests/paper/*.py))
 
-# The type-2 study's statistics and tool (tools/type2-study): no sweep, no Ray.
+# The type-2 study's statistics and tool (it2 type2): no sweep, no Ray.
 TYPE2_TEST := $(HOST)/tests/type2-tests
-TYPE2_SRCS := tests/paper/run_type2_tests.py tools/paper/type2.py tools/paper/stats.py \
-              tools/paper/sweep.py tools/type2-study
+TYPE2_SRCS := tests/paper/run_type2_tests.py tools/it2lab/study/type2.py tools/it2lab/study/stats.py \
+              tools/it2lab/study/sweep.py
 
 TESTS_SIL += $(PAPER_TEST) $(TYPE2_TEST)
 
 .PHONY: sweep figures paper ray
 
 sweep: host lcm-net $(PAPER_PY_STAMP) $(if $(SWEEP_RAY),$(RAY_STAMP)) ## the paper's sweep into build/sweep/ (SEEDS= MAPS= ALGOS= JOBS= SWEEP_ENGINE=ray RAY_ADDRESS= ...)
-	$(if $(SWEEP_RAY),$(VENV_PY) )tools/sweep --algos $(ALGOS) --seeds $(SEEDS) --maps $(MAPS) --episodes $(EPISODES) \
+	$(IT2) sweep --algos $(ALGOS) --seeds $(SEEDS) --maps $(MAPS) --episodes $(EPISODES) \
 	  --noise $(SWEEP_NOISE) $(PAPER_JOBS) $(PAPER_ENGINE) --out $(SWEEP_DIR)
-	$(if $(strip $(GEN_MAPS)),$(if $(SWEEP_RAY),$(VENV_PY) )tools/sweep --algos $(GEN_ALGOS) --seeds $(SEEDS) --maps $(GEN_MAPS) \
+	$(if $(strip $(GEN_MAPS)),$(IT2) sweep --algos $(GEN_ALGOS) --seeds $(SEEDS) --maps $(GEN_MAPS) \
 	  --episodes $(EPISODES) --noise $(GEN_NOISE) $(PAPER_JOBS) $(PAPER_ENGINE) --out $(SWEEP_DIR))
 
-ray: $(RAY_STAMP) ## Ray (tools/sweep --engine ray) into build/venv
+ray: $(RAY_STAMP) ## Ray (it2 sweep --engine ray; the ray extra) into build/venv
 
 figures: host lcm-net $(PAPER_PY_STAMP) ## Fig. 6-10 and Table 2 into build/figures/ from build/sweep/ (CONFIG_ID=)
-	$(VENV_PY) tools/figures $(SWEEP_DIR) --out $(FIGURES_DIR) \
+	$(IT2) figures $(SWEEP_DIR) --out $(FIGURES_DIR) \
 	  $(if $(CONFIG_ID),--config-id $(CONFIG_ID)) --docs $(PAPER_DOC)
 
 paper: sweep ## the sweep, then the figures
 	@$(MAKE) --no-print-directory figures
 
-$(PAPER_PY_STAMP): $(PAPER_PY_REQS) $(LCM_STAMP)
-	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input \
-	  $(if $(PAPER_PY_REQS),-r $(PAPER_PY_REQS),$(PAPER_PY_PINS))
-	@$(VENV_PY) -c 'import matplotlib, numpy, scipy' || \
-	  { echo "error: paper.mk: matplotlib/numpy/scipy not importable after pip install" >&2; exit 1; }
+$(RAY_STAMP): tools/pyproject.toml $(IT2_STAMP)
+	@$(IT2_PIP) -e 'tools[$(IT2_EXTRAS),ray]'
+	@$(VENV_PY) -c 'import ray' || \
+	  { echo "error: paper.mk: ray not importable after pip install" >&2; exit 1; }
 	@touch $@
 
-$(RAY_STAMP): $(LCM_STAMP)
-	@$(VENV_PY) -m pip install -q --disable-pip-version-check --no-input 'ray==$(RAY_VERSION)'
-	@$(VENV_PY) -c 'import ray, sys; sys.exit(ray.__version__ != "$(RAY_VERSION)")' || \
-	  { echo "error: paper.mk: ray $(RAY_VERSION) not importable after pip install" >&2; exit 1; }
-	@touch $@
-
-# The smoke suite as one executable for tools/run-tests (CMocka-like lines).
-$(PAPER_TEST): $(PAPER_SRCS) $(SIM) $(HOST)/it2nav $(PAPER_PY_STAMP) $(RAY_STAMP) | lcm-net
+# The smoke suite as one executable for scripts/run-tests (CMocka-like lines).
+$(PAPER_TEST): $(PAPER_SRCS) $(SIM) $(HOST)/it2nav $(HOST)/it2inproc $(PAPER_PY_STAMP) $(RAY_STAMP) | lcm-net
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
 	  'exec $(abspath $(VENV_PY)) $(abspath tests/paper/run_paper_tests.py) "$$@"' > $@

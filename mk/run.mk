@@ -12,7 +12,7 @@ RUN_DIR  ?= $(BUILD)/run
 # Installs only what a run needs (not the MCU toolchain the tests use).
 
 run: ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE=)
-	@tools/deps.sh test
-	@$(MAKE) -s --no-print-directory host lcm-net
-	$(VENV_PY) tools/experiment --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
+	@scripts/deps.sh test
+	@$(MAKE) -s --no-print-directory host lcm-net it2
+	$(IT2) run --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
 	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR) $(RUN_LCM)

@@ -8,4 +8,4 @@
 
 VERSION_H   := $(HOST)/gen/version/it2nav_version.h
 VERSION_INC := -I$(dir $(VERSION_H))
-$(shell tools/version-header $(VERSION_H))
+$(shell scripts/version-header $(VERSION_H))

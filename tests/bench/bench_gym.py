@@ -20,10 +20,9 @@ import time
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
 import gymnasium  # noqa: E402
 import it2lab.gym  # noqa: E402,F401
-from paper.stats import quantiles  # noqa: E402
+from it2lab.study.stats import quantiles  # noqa: E402
 
 SINGLE_STEPS, BATCH_ENVS, BATCH_STEPS = 20000, 256, 400
 

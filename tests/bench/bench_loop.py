@@ -7,7 +7,7 @@
   sim        it2sim in lockstep with a trivial Python responder
              (tests/sil/bench.py: 10 episodes of 2000 steps), steps per
              second;
-  loop       the closed loop: tools/experiment, it2sim and it2nav run
+  loop       the closed loop: it2 run, it2sim and it2nav run
              (IT2FNN-Q, default map, --episodes, seed 1), frames per second
              of wall time (every training and evaluation step is a frame;
              the wall time includes starting both programs);
@@ -30,15 +30,14 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-from common.lcm_url import private_url  # noqa: E402
-from paper.stats import quantiles  # noqa: E402
+from it2lab.common.lcm_url import private_url  # noqa: E402
+from it2lab.study.stats import quantiles  # noqa: E402
 
 
 def sizes():
     """Encoded sizes of a sensor frame and a motor command (fields zero)."""
     try:
-        from common import lcmwire
+        from it2lab.common import lcmwire
         from it2nav import motor_command_t, sensor_frame_t
         return lcmwire.size_of(sensor_frame_t), lcmwire.size_of(motor_command_t)
     except Exception:  # noqa: BLE001  (sizes are a detail of the row)
@@ -46,10 +45,10 @@ def sizes():
 
 
 def experiment(episodes):
-    """(frames, wall seconds) of one tools/experiment run."""
+    """(frames, wall seconds) of one it2 run run."""
     with tempfile.TemporaryDirectory() as d:
         t0 = time.monotonic()
-        subprocess.run([os.path.join(ROOT, "tools/experiment"), "--map", "maps/default.json",
+        subprocess.run([sys.executable, "-m", "it2lab", "run", "--map", "maps/default.json",
                         "--algo", "it2fnn-q", "--episodes", str(episodes), "--seed", "1",
                         "--out", d, "--quiet"], capture_output=True, text=True,
                        timeout=900, cwd=ROOT, check=True)

@@ -18,9 +18,7 @@ import time
 import numpy as np
 import pyit2fls
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
-    os.path.abspath(__file__)))), "tools"))
-from paper.stats import quantiles  # noqa: E402
+from it2lab.study.stats import quantiles  # noqa: E402
 
 SUBRUNS = 5  # bench.h's BENCH_SUBRUNS
 

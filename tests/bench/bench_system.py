@@ -2,12 +2,12 @@
 """Whole-program rows of `make bench` (docs/performance.md), in one run:
 
   mcu     instructions per control step on the Cortex-M4F, from `make size`'s
-          QEMU bench (--mcu FILE: tools/mcu-bench-report's --json);
+          QEMU bench (--mcu FILE: it2 mcu bench's --json);
   run     `make run`'s wall time, built and warm (the median of --reps);
   pil     `make pil`'s run: ms per control step of the firmware in QEMU and
-          of the same run on the host (tools/pil's and tools/experiment's
+          of the same run on the host (it2 pil's and it2 run's
           wall time over their frames), both taken here;
-  sweep   wall time of `make sweep`, the paper's 330 runs (tools/sweep, its
+  sweep   wall time of `make sweep`, the paper's 330 runs (it2 sweep, its
           default --transport inproc, --jobs 2, into a fresh directory),
           once; --no-sweep leaves it out.
 
@@ -26,7 +26,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_loop import experiment  # noqa: E402  (a timed tools/experiment run)
+from bench_loop import experiment  # noqa: E402  (a timed it2 run run)
 
 
 def timed(cmd, **kw):

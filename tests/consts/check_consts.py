@@ -1,20 +1,19 @@
 """One source of truth: every consumer of the robot's constants against
-hal.h's robot block, as tools/common/robot.py reads it.
+hal.h's robot block, as it2lab.common.robot reads it.
 
   check_consts.py --fw FW_PROBE --sim SIM_PROBE [SUBSTRING...]
 
 FW_PROBE (tests/consts/fw_consts.c) prints what the firmware sees, compiled
 as the firmware is; SIM_PROBE (tests/consts/sim_consts.cpp) what the
 simulator sees, compiled with its headers and linked with its objects. The
-Python consumers (tools/common/geometry.py, the paper tools, tools/viz,
-tools/pil-bridge, tests/sil/silkit.py) are imported and compared. Exact
+Python consumers (it2lab.common.geometry, it2lab.study, it2lab.viz,
+it2 mcu bridge, tests/sil/silkit.py) are imported and compared. Exact
 equality throughout: the probes print doubles with 17 digits, floats in %a hex.
-Needs the venv's lcm and the generated types on PYTHONPATH (silkit and the
-bridge import them). Prints CMocka-like lines so tools/run-tests counts
+Needs the venv (it2lab, lcm and the generated types: silkit and the
+bridge import them). Prints CMocka-like lines so scripts/run-tests counts
 each case.
 """
-import importlib.machinery
-import importlib.util
+import importlib
 import math
 import os
 import re
@@ -25,11 +24,9 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-TOOLS = os.path.join(ROOT, "tools")
 sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-sys.path.insert(0, TOOLS)
 import cmocka_runner  # noqa: E402
-from common import geometry, robot  # noqa: E402
+from it2lab.common import geometry, robot  # noqa: E402
 
 CASES = []
 PROBES = {}
@@ -58,17 +55,7 @@ def probe(which):
 
 def same(what, got, want):
     assert type(got) is type(want) and got == want, \
-        "%s is %r, hal.h's robot block (tools/common/robot.py) says %r" % (what, got, want)
-
-
-def load_script(name):
-    """A tools/ script as a module, without running its main."""
-    path = os.path.join(TOOLS, name)
-    loader = importlib.machinery.SourceFileLoader(name.replace("-", "_"), path)
-    spec = importlib.util.spec_from_loader(loader.name, loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
+        "%s is %r, hal.h's robot block (tools/it2lab/common/robot.py) says %r" % (what, got, want)
 
 
 # --- the one definition itself -------------------------------------------
@@ -211,25 +198,25 @@ def test_the_geometry_module_uses_the_robot_block():
 
 @case
 def test_the_paper_tools_use_the_robot_block():
-    from paper import geometry as pg, planner
-    same("paper.geometry.ROBOT_RADIUS", pg.ROBOT_RADIUS, robot.ROBOT_RADIUS_M)
-    same("paper.geometry.GOAL_RADIUS", pg.GOAL_RADIUS, robot.GOAL_RADIUS_M)
-    assert pg.Map is geometry.Map and pg.box_corners is geometry.box_corners, \
-        "tools/paper/geometry.py defines its own geometry instead of common.geometry's"
+    from it2lab.study import planner, sweep
+    same("geometry.ROBOT_RADIUS", geometry.ROBOT_RADIUS, robot.ROBOT_RADIUS_M)
+    same("geometry.GOAL_RADIUS", geometry.GOAL_RADIUS, robot.GOAL_RADIUS_M)
+    assert sweep.geometry is geometry and planner.Polygon is geometry.Polygon, \
+        "a study module keeps a geometry of its own instead of it2lab.common.geometry"
     defaults = planner.plan.__defaults__
     same("planner.plan's default radii", defaults, (robot.ROBOT_RADIUS_M, robot.GOAL_RADIUS_M))
 
 
 @case
 def test_the_viewers_use_the_robot_block():
-    from viz import world
+    from it2lab.viz import world
     same("viz.world.RADIUS", world.RADIUS, robot.ROBOT_RADIUS_M)
     same("viz.world.GOAL_RADIUS", world.GOAL_RADIUS, robot.GOAL_RADIUS_M)
     same("viz.world.BEAMS", world.BEAMS, robot.BEAMS)
     same("viz.world.RANGE_MAX", world.RANGE_MAX, robot.RANGE_MAX_M)
     same_beams("viz.world.beam_angle", world.beam_angle)
     assert world.beam_ends is geometry.beam_ends and world.box_corners is geometry.box_corners, \
-        "tools/viz/world.py keeps its own beam or box geometry"
+        "tools/it2lab/viz/world.py keeps its own beam or box geometry"
 
 
 @case
@@ -251,7 +238,7 @@ def test_the_sil_kit_uses_the_robot_block():
 
 @case
 def test_the_pil_bridge_frames_carry_the_robot_blocks_beams_and_actions():
-    bridge = load_script("pil-bridge")
+    bridge = importlib.import_module("it2lab.mcu.bridge")
     same("the bridge's FRAME payload bytes", bridge.FRAME_FMT.size, 8 + 3 * 4 + 4 * robot.BEAMS + 3 * 4 + 5)
     same("the bridge's COMMAND payload bytes", bridge.COMMAND_FMT.size,
          8 + 4 + 2 * 4 + 4 + 4 * robot.ACTIONS + 4 + 4)
@@ -294,7 +281,7 @@ def test_no_python_source_keeps_a_copy_of_a_robot_constant():
             for n, line in enumerate(f, 1):
                 if COPY.match(line):
                     found.append("%s:%d: %s" % (os.path.relpath(path, ROOT), n, line.strip()))
-    assert not found, "copies of hal.h's robot constants (import tools/common/robot.py):\n  " + \
+    assert not found, "copies of hal.h's robot constants (import it2lab.common.robot):\n  " + \
         "\n  ".join(found)
 
 

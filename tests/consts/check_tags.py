@@ -1,6 +1,6 @@
 """The messages' tag and CRC, three implementations against one reference:
 hal/host (hal_host_seal, C), it2sim (sim/link.cpp's Signer, C++) and
-tools/common/lcmwire.py (Python), each against Python's hmac and zlib on
+tools/it2lab/common/lcmwire.py (Python), each against Python's hmac and zlib on
 fixed vectors (hal/lcmtypes/sensor_frame_t.lcm defines the bytes):
 
     tag = HMAC-SHA-256(key, data[0 : n - 12])[0 : 8]     in data[n - 12 : n - 4]
@@ -13,7 +13,7 @@ without a key (--insecure) the tag is 8 zero bytes.
 C_PROBE (tests/consts/tag_probe.c) is linked with hal/host's objects,
 SIM_PROBE (tests/consts/tag_probe_sim.cpp) with the simulator's. Needs the
 generated LCM types on PYTHONPATH. Prints CMocka-like lines so
-tools/run-tests counts each case.
+scripts/run-tests counts each case.
 """
 import hashlib
 import hmac
@@ -26,9 +26,8 @@ import zlib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
 import cmocka_runner  # noqa: E402
-from common import lcmwire  # noqa: E402
+from it2lab.common import lcmwire  # noqa: E402
 from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t  # noqa: E402
 
 CASES = []

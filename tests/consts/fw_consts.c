@@ -1,7 +1,7 @@
 /* The robot's constants as the firmware sees them: compiled like the
  * firmware (firmware/it2_config.h, hal/include/hal.h), printed one
  * `NAME value` a line for tests/consts/check_consts.py, which compares
- * them with hal.h's robot block as tools/common/robot.py reads it.
+ * them with hal.h's robot block as tools/it2lab/common/robot.py reads it.
  * Doubles with %.17g, floats in C99 %a hex: both read back exactly. */
 #include <stdio.h>
 

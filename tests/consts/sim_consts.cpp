@@ -2,7 +2,7 @@
 // it2sim's headers and flags (mk/sim.mk's SIM_CXXFLAGS) and linked with
 // its objects, printed one `NAME value` a line (%.17g: doubles read back
 // exactly) for tests/consts/check_consts.py, which compares them with
-// hal.h's robot block as tools/common/robot.py reads it.
+// hal.h's robot block as tools/it2lab/common/robot.py reads it.
 #include <cstdio>
 
 #include "robot.hpp"

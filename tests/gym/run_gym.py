@@ -2,7 +2,7 @@
 own checker, determinism, the vector, and the firmware's reward along an
 episode the firmware drove over LCM.
 
-Prints CMocka-like summary lines so tools/run-tests counts each case.
+Prints CMocka-like summary lines so scripts/run-tests counts each case.
 Usage: run_gym.py [-j N] [SUBSTRING...]
 """
 import os
@@ -15,8 +15,6 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-sys.path.insert(0, os.environ.get("IT2_LCM_PY", os.path.join(ROOT, "build", "host", "gen", "py")))
 import cmocka_runner  # noqa: E402
 import gymnasium  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
@@ -175,12 +173,12 @@ def test_the_vector_resets_an_ended_env_on_the_next_step():
 
 def firmware_episode(seed, log):
     """Episode 0 of a run of the firmware against it2sim over LCM
-    (tools/experiment), recorded by tools/log (it2-record: it drops
+    (it2 run), recorded by it2 log (it2-record: it drops
     nothing) into log: the frames in seq order and {seq: command} of the
     commands answering them."""
     import lcm
     from it2nav import motor_command_t, sensor_frame_t
-    subprocess.run([sys.executable, os.path.join(ROOT, "tools", "log"), "--out", log, "--",
+    subprocess.run([sys.executable, "-m", "it2lab", "log", "--out", log, "--",
                     "--map", os.path.join(MAPS, "default.json"), "--algo", "it2fnn-q",
                     "--episodes", "1", "--seed", str(seed), "--quiet",
                     "--out", os.path.dirname(log)], check=True, capture_output=True, timeout=120)

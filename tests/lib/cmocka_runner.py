@@ -1,5 +1,5 @@
 """Run Python test cases and report them as CMocka 1.1.5 does, so that
-tools/run-tests counts every case of a suite, not the suite as one test.
+scripts/run-tests counts every case of a suite, not the suite as one test.
 
   main(cases, argv, jobs=1, retry=(), finish=None) -> exit status
   case = collector(CASES)   a decorator adding (name, function) to CASES

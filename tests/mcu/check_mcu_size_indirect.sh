@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/mcu-size resolves indirect calls itself (address-taken functions of
+# it2 mcu size resolves indirect calls itself (address-taken functions of
 # a pointer type the caller's unit has), so the stack figure does not hang
 # on a list of static function names. Checked on planted images, where the
 # deepest path goes through a function pointer:
@@ -89,7 +89,7 @@ plant() {
 
 size() { # DIR [mcu-size options...]: mcu-size on a planted image
   local dir=$work/$1; shift
-  tools/mcu-size --elf "$dir/plant.elf" --ci-dir "$dir" "$@"
+  build/venv/bin/it2 mcu size --elf "$dir/plant.elf" --ci-dir "$dir" "$@"
 }
 
 control() { # the control-step figure in mcu-size's report on stdin

@@ -1,5 +1,5 @@
 /* CMocka-like reporting for test images run in QEMU: the lines
- * tools/run-tests counts, written through semihosting; the exit status
+ * scripts/run-tests counts, written through semihosting; the exit status
  * is the number of failed tests. No printf: numbers are formatted here. */
 #ifndef MCU_HARNESS_H
 #define MCU_HARNESS_H

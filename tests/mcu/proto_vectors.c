@@ -1,6 +1,6 @@
 /* Sample UART messages of hal/mcu's protocol (mcu_proto.h), as the
  * firmware's own code puts them on the wire, for tests/mcu/test_proto.py
- * to check tools/pil-bridge against byte for byte.
+ * to check it2 mcu bridge against byte for byte.
  *
  * HELLO, PARAMS_ACK, READY, COMMAND, the stop command and BYE are sent
  * by the binding (hal/mcu/hal_mcu.c) over the fake board's UART; FRAME

@@ -1245,7 +1245,7 @@ static void test_resets_with_no_progress_stop_being_resumed(void **state)
 }
 
 /* ---- a policy trained elsewhere: PARAMS pieces, then CONFIG with
- * MCU_CFG_LOAD (what `tools/pil --params-in` sends) ---- */
+ * MCU_CFG_LOAD (what `it2 pil --params-in` sends) ---- */
 
 static uint8_t deploy[IT2_BLOB_SIZE(4096)];
 static uint8_t deploy_params[4096];

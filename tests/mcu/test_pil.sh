@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Processor in the loop, as a test (seven tests for tools/run-tests): the
+# Processor in the loop, as a test (seven tests for scripts/run-tests): the
 # firmware in QEMU and the host controller, each against the simulator on
 # tests/mcu/maps/pil-room.json (seed 3, 3 training episodes and the greedy
 # one: 683 steps, a collision, then goals), give the same episodes and
@@ -8,7 +8,7 @@
 # firmware must drop, count and recover from through the repeats, while
 # it stores its parameters after every episode (--save-params). That run
 # sends everything on the UART (--link uart); the others send the
-# bridge's messages as Ethernet packets (tools/pil's default), the same
+# bridge's messages as Ethernet packets (it2 pil's default), the same
 # bytes. Third,
 # the image whose 50th step of episode 1 hangs ($IT2_HANG_ELF,
 # tests/mcu/hang_hook.c), storing its parameters after every episode:
@@ -29,8 +29,9 @@
 # only the reward of the first step after the restart differs). And the
 # image's other network, StreamQ (--algo stream-q): its run equals the
 # host's as IT2FNN-Q's does.
-#   IT2_HANG_ELF=ELF test_pil.sh PIL-COMMAND...   (tools/pil with its --python --elf --qemu)
+#   IT2_HANG_ELF=ELF test_pil.sh PIL-COMMAND...   (it2 pil with its --python --elf --qemu)
 set -u
+it2=build/venv/bin/it2     # `make it2`; the tests run from the checkout
 out=$(mktemp -d "${TMPDIR:-/tmp}/it2-test-pil.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 map=tests/mcu/maps/pil-room.json
@@ -117,7 +118,7 @@ PY
 power_lost_in_a_deployed_run() { # the bridge configures it again; the run goes on the same
   # The simulator waits 60 s for a command (the restart and the upload
   # take seconds of a loaded machine); so does the host run it is held to.
-  tools/experiment --map "$map" --algo it2fnn-q --episodes 0 --seed 3 --params-in "$out/sil/params.bin" \
+  "$it2" run --map "$map" --algo it2fnn-q --episodes 0 --seed 3 --params-in "$out/sil/params.bin" \
     --peer-timeout 60 --out "$out/sil0p" --quiet || return 1
   env "$@" --elf "$IT2_POWER_ELF" --map "$map" --episodes 0 --seed 3 --params-in "$out/sil/params.bin" \
     --out "$out/power" --quiet --peer-timeout 60 2> "$out/power.err" ||
@@ -141,15 +142,15 @@ PY
 }
 
 stream_q_run() { # the same room, StreamQ on both
-  tools/experiment --map "$map" --algo stream-q --episodes 3 --seed 3 --out "$out/sq-sil" --quiet ||
+  "$it2" run --map "$map" --algo stream-q --episodes 3 --seed 3 --out "$out/sq-sil" --quiet ||
     return 1
   env "$@" --algo stream-q --map "$map" --episodes 3 --seed 3 --out "$out/sq-pil" --quiet \
     --compare "$out/sq-sil/result.json"
 }
 
 echo "[==========] Running 7 test(s)."
-if ! tools/experiment --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet ||
-   ! tools/experiment --map "$map" --algo it2fnn-q --episodes 0 --seed 3 \
+if ! "$it2" run --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet ||
+   ! "$it2" run --map "$map" --algo it2fnn-q --episodes 0 --seed 3 \
        --params-in "$out/sil/params.bin" --out "$out/sil0" --quiet; then
   echo "error: the host run failed" >&2; exit 1
 fi

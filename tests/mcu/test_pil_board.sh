@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Processor in the loop on a board other than the default (three tests
-# for tools/run-tests): the firmware of BOARD in QEMU and the host
+# for scripts/run-tests): the firmware of BOARD in QEMU and the host
 # controller, each against the simulator on tests/mcu/maps/pil-room.json
 # (seed 3, 3 training episodes and the greedy one), give the same
 # episodes and greedy run, with the parameters stored after every
@@ -10,8 +10,9 @@
 # recovers from through the repeats; a host-trained
 # policy uploaded to those slots (--params-in, --episodes 0) runs its
 # greedy run as the host does; and StreamQ's run equals the host's.
-#   test_pil_board.sh BOARD PIL-COMMAND...   (tools/pil with its --python --elf --qemu --link)
+#   test_pil_board.sh BOARD PIL-COMMAND...   (it2 pil with its --python --elf --qemu --link)
 set -u
+it2=build/venv/bin/it2     # `make it2`; the tests run from the checkout
 board=$1; shift
 out=$(mktemp -d "${TMPDIR:-/tmp}/it2-test-pil-$board.XXXXXX")
 trap 'rm -rf "$out"' EXIT
@@ -55,15 +56,15 @@ PY
 }
 
 stream_q_run() {
-  tools/experiment --map "$map" --algo stream-q --episodes 3 --seed 3 --out "$out/sq-sil" --quiet ||
+  "$it2" run --map "$map" --algo stream-q --episodes 3 --seed 3 --out "$out/sq-sil" --quiet ||
     return 1
   env "$@" --algo stream-q --map "$map" --episodes 3 --seed 3 --out "$out/sq-pil" --quiet \
     --compare "$out/sq-sil/result.json"
 }
 
 echo "[==========] Running 3 test(s)."
-if ! tools/experiment --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet ||
-   ! tools/experiment --map "$map" --algo it2fnn-q --episodes 0 --seed 3 \
+if ! "$it2" run --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet ||
+   ! "$it2" run --map "$map" --algo it2fnn-q --episodes 0 --seed 3 \
        --params-in "$out/sil/params.bin" --out "$out/sil0" --quiet; then
   echo "error: the host run failed" >&2; exit 1
 fi

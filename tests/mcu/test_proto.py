@@ -1,4 +1,4 @@
-"""tools/pil-bridge against hal/mcu/mcu_proto.c, byte for byte.
+"""it2 mcu bridge against hal/mcu/mcu_proto.c, byte for byte.
 
   test_proto.py --vectors PROTO_VECTORS [SUBSTRING...]
 
@@ -9,12 +9,11 @@ carry. Both ways for each: the
 bridge's receiver and decoders read the C bytes back to those values, and
 the bridge's encoder (its frame function and payload layouts) builds the
 same bytes from those values. CONFIG is not tested here (its payload is
-being changed). tools/pil-bridge is imported as a module (importlib), its
+being changed). it2 mcu bridge is imported as a module (importlib), its
 main not run. Needs the venv's lcm and the generated types on PYTHONPATH.
-Prints CMocka-like lines so tools/run-tests counts each case.
+Prints CMocka-like lines so scripts/run-tests counts each case.
 """
-import importlib.machinery
-import importlib.util
+import importlib
 import os
 import struct
 import subprocess
@@ -22,9 +21,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-TOOLS = os.path.join(ROOT, "tools")
 sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-sys.path.insert(0, TOOLS)
 import cmocka_runner  # noqa: E402
 from it2nav import sensor_frame_t  # noqa: E402
 
@@ -36,12 +33,7 @@ case = cmocka_runner.collector(CASES)
 
 
 def load_bridge():
-    path = os.path.join(TOOLS, "pil-bridge")
-    loader = importlib.machinery.SourceFileLoader("pil_bridge", path)
-    spec = importlib.util.spec_from_loader(loader.name, loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
+    return importlib.import_module("it2lab.mcu.bridge")
 
 
 def value(text):
@@ -217,7 +209,7 @@ def test_the_bridge_reads_the_whole_stream_in_order_byte_by_byte():
 @case
 def test_the_bridge_speaks_the_firmwares_protocol_version():
     _, want = vectors()["HELLO"]
-    same("PROTO_VERSION of tools/pil-bridge (MCU_PROTO_VERSION in hal/mcu/mcu_proto.h)",
+    same("PROTO_VERSION of it2 mcu bridge (MCU_PROTO_VERSION in hal/mcu/mcu_proto.h)",
          BRIDGE.PROTO_VERSION, want["version"])
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Smoke tests of the paper-reproduction tooling (tools/planner, tools/sweep,
-tools/figures, tools/zeroshot, tools/paper/): the planner against hand-computed lengths, an
+"""Smoke tests of the paper-reproduction tooling (it2 planner, it2 sweep,
+it2 figures, it2 zeroshot, tools/it2lab/study/): the planner against hand-computed lengths, an
 independent clearance check and a grid search; the statistics against
 printed tables; the summary on made-up results whose answers are worked out
 here (settings kept apart by config_id); a real sweep (2 algorithms x 2
@@ -8,10 +8,10 @@ seeds x 2 noise levels x 3 episodes on tests/paper/maps/small.json) through
 resume, summarize and figures; and two sweeps into one directory, at the
 defaults and with --k-obs 0.05, which never mix (runs, summary rows,
 figures), resume, and refuse a bad option or map with one line.
-The Ray engine of tools/sweep: its sweep's summary the same bytes as the
+The Ray engine of it2 sweep: its sweep's summary the same bytes as the
 local engine's, a resume that submits nothing, a cluster at an --address
 whose worker is another build (nothing kept).
-Prints CMocka-like lines so tools/run-tests counts each case.
+Prints CMocka-like lines so scripts/run-tests counts each case.
 
   run_paper_tests.py [SUBSTRING...]    run the cases whose name contains one
 """
@@ -29,12 +29,12 @@ import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOLS = os.path.join(ROOT, "tools")
-sys.path.insert(0, TOOLS)
+IT2 = [sys.executable, "-m", "it2lab"]     # `it2`, in this interpreter
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
-from paper import geometry, planner, stats, sweep  # noqa: E402
-from common import robot  # noqa: E402
+from it2lab.common import geometry
+from it2lab.study import planner, stats, sweep  # noqa: E402
+from it2lab.common import robot  # noqa: E402
 
 SMALL_MAP = os.path.join(ROOT, "tests", "paper", "maps", "small.json")
 SHIPPED = sorted(os.path.join(ROOT, "maps", f) for f in os.listdir(os.path.join(ROOT, "maps")))
@@ -49,7 +49,7 @@ def case(fn):
 
 
 def tool(name, *args, timeout=120):
-    p = subprocess.run([sys.executable, os.path.join(TOOLS, name)] + list(args),
+    p = subprocess.run(IT2 + [name] + list(args),
                        capture_output=True, text=True, timeout=timeout, cwd=ROOT)
     return p.returncode, p.stdout, p.stderr
 
@@ -181,7 +181,7 @@ def test_curriculum_trains_one_network_over_generated_maps_then_evaluates_it_zer
     assert "params_sha256" in last
     held_out = os.path.join(TMP, "held-out.json")
     assert tool("mapgen", "--seed", "7", "--out", held_out)[0] == 0
-    rc, _, err = tool("experiment", "--map", held_out, "--algo", "it2fnn-q", "--episodes", "0",
+    rc, _, err = tool("run", "--map", held_out, "--algo", "it2fnn-q", "--episodes", "0",
                       "--seed", "1", "--params-in", params, "--out", os.path.join(TMP, "zs"),
                       "--quiet")
     assert rc == 0, err
@@ -229,7 +229,7 @@ def test_zeroshot_trains_a_curriculum_per_seed_and_evaluates_it_on_every_map():
 def test_zeroshot_summary_counts_every_evaluation_with_its_interval_and_provenance():
     zeroshot_once()
     doc = json.load(open(os.path.join(ZS, "summary.json")))
-    assert doc["command"][0] == "tools/zeroshot" and doc["settings"]["train_maps"] == 2
+    assert doc["command"][:2] == ["it2", "zeroshot"] and doc["settings"]["train_maps"] == 2
     (p,) = doc["policies"]
     assert p["training"]["episodes"] == 4 and p["training"]["config"]["curriculum"]["maps"] == 2
     assert [e["map"] for e in p["evals"]] == list(ZS_MAPS)
@@ -420,6 +420,32 @@ def test_planner_reports_no_path_when_a_wall_cuts_off_the_goal():
 def test_planner_refuses_a_missing_map_with_status_2():
     rc, so, se = tool("planner", os.path.join(TMP, "nope.json"))
     assert rc == 2 and se.startswith("error: planner:"), "exit %d, stderr %r" % (rc, se)
+
+
+@case
+def test_map_check_says_ok_for_every_shipped_map():
+    for path in SHIPPED:
+        rc, so, se = tool("map", "check", path)
+        assert (rc, so) == (0, "ok\n"), "%s: exit %d, stdout %r, stderr %r" % (path, rc, so, se)
+
+
+@case
+def test_map_check_names_the_map_whose_goal_the_disc_cannot_reach():
+    path = write_map("walled-check", {"width": 10.0, "height": 4.0, "obstacles": [
+        {"type": "box", "x": 5.0, "y": 2.0, "w": 0.2, "h": 3.7}]})
+    rc, so, se = tool("map", "check", path)
+    assert rc == 1 and so == "", "exit %d, stdout %r" % (rc, so)
+    assert se.count("\n") == 1 and se.startswith("error: map check: %s: " % path) and \
+        "not reachable" in se, se
+
+
+@case
+def test_map_check_passes_on_the_simulators_verdict_on_a_malformed_map():
+    path = write_map("no-width", {"height": 4.0, "obstacles": []})
+    rc, so, se = tool("map", "check", path)
+    assert rc == 2 and so == "", "exit %d, stdout %r" % (rc, so)
+    assert se.count("\n") == 1 and se.startswith("error: map check: %s: " % path) and \
+        "width" in se, se
 
 
 @case
@@ -712,11 +738,11 @@ _IDS = {}
 
 
 def dry_id(algo, noise, *extra):
-    """The config_id tools/experiment --dry-run gives a run of the small
+    """The config_id it2 run --dry-run gives a run of the small
     map, 3 episodes, with these options (any seed)."""
     k = (algo, noise) + extra
     if k not in _IDS:
-        p = subprocess.run([sys.executable, os.path.join(TOOLS, "experiment"), "--map", SMALL_MAP,
+        p = subprocess.run(IT2 + ["run", "--map", SMALL_MAP,
                             "--algo", algo, "--episodes", "3", "--seed", "9", "--out", TMP,
                             "--noise", noise, "--dry-run"] + list(extra),
                            capture_output=True, text=True, timeout=60, cwd=ROOT)
@@ -988,7 +1014,7 @@ RAY_ENV = {"RAY_USAGE_STATS_ENABLED": "0", "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": 
 
 def timed_tool(name, *args, env=None, timeout=300):
     t0 = time.monotonic()
-    p = subprocess.run([sys.executable, os.path.join(TOOLS, name)] + list(args),
+    p = subprocess.run(IT2 + [name] + list(args),
                        capture_output=True, text=True, timeout=timeout, cwd=ROOT,
                        env=dict(os.environ, **(env or {})))
     return p.returncode, p.stdout, p.stderr, time.monotonic() - t0
@@ -997,7 +1023,7 @@ def timed_tool(name, *args, env=None, timeout=300):
 RAY_HEAD = r"""
 import logging, os, sys
 import ray
-for attempt in (1, 2):      # as tools/paper/engines.py: Ray's 30 s for its raylet
+for attempt in (1, 2):      # as tools/it2lab/study/engines.py: Ray's 30 s for its raylet
     try:
         ray.init(address="local", num_cpus=2, num_gpus=0, include_dashboard=False,
                  logging_level=logging.WARNING, log_to_driver=False,
@@ -1013,9 +1039,9 @@ ray.shutdown()
 """
 
 OTHER_BUILD = r"""#!/bin/sh
-# tools/experiment of a checkout built at another version: the real run,
+# it2 run of a checkout built at another version: the real run,
 # then its result.json says so.
-"%s" "%s" "$@" || exit $?
+"%s" -m it2lab run "$@" || exit $?
 for a in "$@"; do [ "$prev" = --out ] && out=$a; prev=$a; done
 exec "%s" -c 'import json, sys; p = sys.argv[1]; d = json.load(open(p)); d["version"] = "other-build"; json.dump(d, open(p, "w"), separators=(", ", ": "))' "$out/result.json"
 """
@@ -1043,8 +1069,7 @@ def _ray_head():
         os.makedirs(os.path.join(OTHER_ROOT, "tools"), exist_ok=True)
         exp = os.path.join(OTHER_ROOT, "tools", "experiment")
         with open(exp, "w") as f:
-            f.write(OTHER_BUILD % (sys.executable, os.path.join(TOOLS, "experiment"),
-                                   sys.executable))
+            f.write(OTHER_BUILD % (sys.executable, sys.executable))
         os.chmod(exp, 0o755)
         _HEAD["temp"] = tempfile.mkdtemp(prefix="it2-rayhead-", dir="/tmp")
         _HEAD["proc"] = subprocess.Popen(

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Tests of the type-2 study's statistics and tool (tools/paper/type2.py,
-tools/type2-study): every interval and p-value against an answer worked
+"""Tests of the type-2 study's statistics and tool (tools/it2lab/study/type2.py,
+it2 type2): every interval and p-value against an answer worked
 out here by other means (the closed form, the hypergeometric terms, the
 normal approximation written out), then the tool on a made-up sweep
 directory whose cells are counted by hand.
-Prints CMocka-like lines so tools/run-tests counts each case.
+Prints CMocka-like lines so scripts/run-tests counts each case.
 
   run_type2_tests.py [SUBSTRING...]    run the cases whose name contains one
 """
@@ -18,11 +18,10 @@ import tempfile
 from statistics import NormalDist
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOLS = os.path.join(ROOT, "tools")
-sys.path.insert(0, TOOLS)
+IT2 = [sys.executable, "-m", "it2lab"]     # `it2`, in this interpreter
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
-from paper import sweep, type2  # noqa: E402
+from it2lab.study import sweep, type2  # noqa: E402
 
 TMP = tempfile.mkdtemp(prefix="type2-tests-")
 CASES = []
@@ -196,7 +195,7 @@ def test_runs_with_two_uncertainties_on_are_refused_with_one_line():
     out = os.path.join(TMP, "mixed")
     fake_study(out)
     fake_run(out, "m", "bp-q", dict(NONE, noise=0.1, dropout=0.1), 1, ["goal"], [1.0], "goal", 9)
-    p = subprocess.run([sys.executable, os.path.join(TOOLS, "type2-study"), out],
+    p = subprocess.run(IT2 + ["type2", out],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2, (p.returncode, p.stderr)
     assert p.stderr.count("\n") == 1 and "more than one uncertainty on" in p.stderr, p.stderr
@@ -220,7 +219,7 @@ def test_tool_writes_the_tables_and_a_figure():
     out = os.path.join(TMP, "tool")
     fake_study(out)
     png = os.path.join(TMP, "type2.png")
-    p = subprocess.run([sys.executable, os.path.join(TOOLS, "type2-study"), out, "--figure", png],
+    p = subprocess.run(IT2 + ["type2", out, "--figure", png],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "| m | beam dropout 20 % | IT2FNN-Q | 3 | 2/3 0.67 [0.21, 0.94] |" in p.stdout, p.stdout
@@ -234,7 +233,7 @@ def test_tool_writes_the_tables_and_a_figure():
 def test_pairs_with_lists_only_that_algorithms_pairs_but_the_csv_keeps_every_pair():
     out = os.path.join(TMP, "pairs-with")
     fake_study(out)
-    p = subprocess.run([sys.executable, os.path.join(TOOLS, "type2-study"), out,
+    p = subprocess.run(IT2 + ["type2", out,
                         "--pairs-with", "fnn-q"], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "IT2FNN-Q - BP-Q" not in p.stdout, p.stdout

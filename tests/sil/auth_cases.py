@@ -21,7 +21,7 @@ from silkit import IT2SIM, ROOT, lcm_url, lcmwire, run_sim
 from it2nav import sensor_frame_t
 
 FORGER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "forger.py")
-PIL_BRIDGE = os.path.join(ROOT, "tools", "pil-bridge")
+PIL_BRIDGE = [sys.executable, "-m", "it2lab", "mcu", "bridge"]
 
 
 class Forger:
@@ -46,7 +46,7 @@ class Forger:
 
 
 def keyed_pair(tmp, url, key, seed=3, episodes=10, before_controller=None, ctl_args=()):
-    """it2sim and `it2nav run` with tools/experiment's arguments for the
+    """it2sim and `it2nav run` with it2 run's arguments for the
     seed (--noise 0.05, it2fnn-q) and the key file key (None: both
     --insecure), the controller started after before_controller() returns.
     Returns (sim.json, the simulator's status, the controller's status and
@@ -202,14 +202,14 @@ def test_the_runs_own_signed_messages_replayed_change_nothing():
 # --- the key ------------------------------------------------------------
 
 def run_children(exp, timeout=30.0):
-    """The two programs tools/experiment started, once both are there."""
+    """The two programs it2 run started, once both are there."""
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
         kids = [c for c in children(exp.pid) if len(cmdline(c)) > 1]
         if len(kids) == 2:
             return kids
         time.sleep(0.02)
-    raise AssertionError("tools/experiment started no two programs")
+    raise AssertionError("it2 run started no two programs")
 
 
 def key_path_of(argv):
@@ -266,7 +266,7 @@ def programs(url):
     return [("it2sim", [IT2SIM, "--map", LANE, "--lcm", url, "--episodes", "0",
                         "--max-steps", "1", "--peer-timeout", "0.2", "--quiet"]),
             ("it2nav run", [IT2NAV, "run", "--lcm", url, "--timeout", "0.2"]),
-            ("pil-bridge", [sys.executable, PIL_BRIDGE, "--socket", "/nonexistent",
+            ("pil-bridge", [*PIL_BRIDGE, "--socket", "/nonexistent",
                             "--lcm", url, "--config", "00", "--connect-timeout", "0.2"])]
 
 

@@ -16,8 +16,7 @@ import time
 import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from common import lcm_url, lcmwire  # noqa: E402  (run id, claim, CRC)
+from it2lab.common import lcm_url, lcmwire  # noqa: E402  (run id, claim, CRC)
 
 
 def main():

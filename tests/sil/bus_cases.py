@@ -23,14 +23,14 @@ from runner import case, port
 from silkit import (IT2SIM, MAPS, ROOT, Cmd, lcm_url, lcmwire, run_sim, wait_listening,
                     wheels)
 
-EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
+EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
 HOSTILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hostile.py")
 LANE = os.path.join(MAPS, "lane.json")
 DEFAULT_MAP = os.path.join(ROOT, "maps", "default.json")
 
 
 def write_key(path, key=None, mode=0o600):
-    """A key file at path (a fresh key unless given), as tools/experiment
+    """A key file at path (a fresh key unless given), as it2 run
     writes one; returns path."""
     fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
     os.write(fd, os.urandom(lcmwire.KEY_BYTES) if key is None else key)
@@ -250,7 +250,7 @@ def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_a
 # --- real runs on a shared bus ------------------------------------------
 
 def experiment(out, seed=3, episodes=20, url=None, extra=(), wait=True, **kw):
-    cmd = [EXPERIMENT, "--map", DEFAULT_MAP, "--algo", "it2fnn-q", "--episodes", str(episodes),
+    cmd = [*EXPERIMENT, "--map", DEFAULT_MAP, "--algo", "it2fnn-q", "--episodes", str(episodes),
            "--seed", str(seed), "--noise", "0.05", "--out", out, *extra]
     if url:
         cmd += ["--lcm", url]

@@ -1,6 +1,6 @@
 """SIL cases of the controller (`it2nav run`): a scripted simulator sends
 frames over LCM and checks the answers, the safe stops and the error lines.
-And a short training run of the real pair through tools/experiment."""
+And a short training run of the real pair through it2 run."""
 import hashlib
 import json
 import math
@@ -17,7 +17,7 @@ from runner import case, port
 from silkit import ROOT, lcm_url, lcmwire
 
 IT2NAV = os.environ.get("IT2NAV", os.path.join(ROOT, "build", "host", "it2nav"))
-EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
+EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -25,7 +25,7 @@ class ScriptedSim:
     """Plays the simulator's side of the lockstep against a real controller:
     its own run id, the pairing (the first frame calls for a controller and
     the first claim wins), the run's key (a 0600 file handed to it2nav run
-    --key-file, as tools/experiment does; key=False: --insecure), the tag
+    --key-file, as it2 run does; key=False: --insecure), the tag
     and the CRC, as it2sim does."""
 
     def __init__(self, args=(), key=True):
@@ -256,7 +256,7 @@ def test_saved_parameters_reload_and_a_corrupt_file_is_refused():
 
 def experiment(out, seed=4, algo="it2fnn-q", noise="0.05", extra=()):
     """A 3-episode run; a --map in extra replaces the default map."""
-    return subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+    return subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                            "--algo", algo, "--episodes", "3", "--seed", str(seed),
                            "--noise", noise, "--out", out, "--quiet", *extra],
                           capture_output=True, text=True, timeout=120)
@@ -308,7 +308,7 @@ def test_result_records_the_resolved_settings_map_hash_and_version():
 @case
 def test_config_id_names_the_settings_not_the_seed():
     def dry(*args):
-        p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+        p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                             "--algo", "it2fnn-q", "--episodes", "3", "--out", "/nonexistent",
                             "--dry-run", *args], capture_output=True, text=True, timeout=30)
         assert p.returncode == 0, p.stderr
@@ -398,7 +398,7 @@ def test_same_seed_same_result_bytes_for_every_algorithm():
 
 
 def run_on(transport, out, map_name, algo, episodes, seed, *extra):
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
+    p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
                         "--algo", algo, "--episodes", str(episodes), "--seed", str(seed),
                         "--out", out, "--quiet", "--transport", transport, *extra],
                        capture_output=True, text=True, timeout=120)
@@ -449,7 +449,7 @@ def test_both_transports_give_the_same_run_with_the_detour_and_saved_parameters(
 def detour_map_run(out, map_name, seed, timeout, *extra):
     """10 training episodes of IT2FNN-Q on maps/<map_name>.json, then the
     greedy run."""
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
+    p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
                         "--algo", "it2fnn-q", "--episodes", "10", "--seed", str(seed),
                         "--out", out, "--quiet", *extra],
                        capture_output=True, text=True, timeout=timeout)

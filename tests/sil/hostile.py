@@ -35,8 +35,7 @@ import sys
 import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from common import lcmwire  # noqa: E402
+from it2lab.common import lcmwire  # noqa: E402
 
 KINDS = ("flip", "truncate", "pad", "other_run", "other_ctl", "bad_crc", "seq_ahead")
 CHANNELS = {"IT2_SENSORS": sensor_frame_t, "IT2_MOTORS": motor_command_t}

@@ -1,7 +1,7 @@
 """Software-in-the-loop tests of it2sim: a scripted controller drives the
 simulator over LCM on small maps (tests/sil/maps/).
 
-Prints CMocka-like summary lines so tools/run-tests counts each case.
+Prints CMocka-like summary lines so scripts/run-tests counts each case.
 Usage: run_sil.py [-j N] [SUBSTRING...]   (run only cases whose name holds one)
 """
 import math

@@ -1,5 +1,5 @@
 """The case registry and the runner of the SIL suite: prints CMocka-like
-summary lines so tools/run-tests counts each case.
+summary lines so scripts/run-tests counts each case.
 Usage (through a suite): SUITE [-j N] [SUBSTRING...]
 """
 import os
@@ -8,8 +8,7 @@ import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from common import lcm_url  # noqa: E402
+from it2lab.common import lcm_url  # noqa: E402
 from cmocka_runner import near  # noqa: E402,F401  (run_sil takes it from here)
 
 CASES = []

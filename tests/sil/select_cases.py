@@ -1,6 +1,6 @@
 """SIL cases of periodic evaluations (it2sim --eval-every), policy
 selection (it2nav --select-best) and random evaluations (--random-eval),
-through tools/experiment with the real pair."""
+through it2 run with the real pair."""
 import json
 import os
 import subprocess
@@ -9,11 +9,11 @@ import tempfile
 from runner import case
 from silkit import ROOT
 
-EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
+EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
 
 
 def run(out, episodes, *extra, seed=5):
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+    p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                         "--algo", "it2fnn-q", "--episodes", str(episodes), "--seed", str(seed),
                         "--noise", "0.05", "--out", out, "--quiet",
                         # long runs on a loaded machine: neither side gives up early
@@ -80,7 +80,7 @@ def test_random_evaluations_change_the_evaluations_only():
 def test_a_bad_eval_every_is_refused_before_anything_starts():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")
-        p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+        p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                             "--algo", "it2fnn-q", "--episodes", "3", "--seed", "1",
                             "--eval-every", "-1", "--out", out],
                            capture_output=True, text=True, timeout=60)

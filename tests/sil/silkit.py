@@ -5,7 +5,7 @@ The controller behaves like the real one: it claims the run (the frame
 that calls for a controller), answers every frame once with a motor command
 of the same seq carrying the run id, its own ctl_id, the tag and the CRC,
 answers a repeated seq with its cached command, and expects no answer to a
-done frame. The run is keyed as tools/experiment keys one: a fresh 32-byte
+done frame. The run is keyed as it2 run keys one: a fresh 32-byte
 key in a 0600 file handed to it2sim --key-file; the kit signs with it and
 drops what it did not sign (run_sim(key=False): it2sim --insecure).
 """
@@ -26,8 +26,7 @@ MAPS = os.path.join(ROOT, "tests", "sil", "maps")
 
 # The robot's numbers and the map geometry: hal.h's robot block through
 # tools/common (robot.py, geometry.py), never a copy.
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-from common import geometry, lcmwire, robot  # noqa: E402
+from it2lab.common import geometry, lcmwire, robot  # noqa: E402
 
 RADIUS = robot.ROBOT_RADIUS_M
 WHEEL_BASE = robot.WHEEL_BASE_M
@@ -150,7 +149,7 @@ def run_sim(map_path, port, policy=None, args=(), out=False, timeout=30.0, extra
     policy(frame) -> Cmd, a list of Cmd (all published), or None (no answer
     this time; asked again when the frame is repeated). Default: stop.
     extra(lc, frame) is called before the answer, e.g. to publish noise.
-    key: True, a run keyed as tools/experiment keys one; False, it2sim
+    key: True, a run keyed as it2 run keys one; False, it2sim
     --insecure (the kit then signs nothing and checks no tag).
     """
     with lcmwire.key_file() as (key_path, run_key):
@@ -281,7 +280,7 @@ def check_map(path):
 
 
 # --- plain geometry of a map, independent of Box2D -----------------------
-# (tools/common/geometry.py; maps are the JSON documents, as loaded here)
+# (tools/it2lab/common/geometry.py; maps are the JSON documents, as loaded here)
 
 def load(path):
     with open(path) as f:

@@ -1,9 +1,9 @@
 """Runs in the standard viewers: an LCM log converted to Foxglove's MCAP
-and to a ROS 2 bag (it2lab.mcap_export), each read back with its own
-reader (mcap, rosbags), and the live server (it2lab.foxglove_live) seen
+and to a ROS 2 bag (it2 mcap), each read back with its own
+reader (mcap, rosbags), and the live server (it2 foxglove) seen
 by a WebSocket client.
 
-Prints CMocka-like summary lines so tools/run-tests counts each case.
+Prints CMocka-like summary lines so scripts/run-tests counts each case.
 Usage: run_viewers.py [SUBSTRING...]
 """
 import base64
@@ -20,9 +20,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
 import cmocka_runner  # noqa: E402
-from common import geometry, lcm_url  # noqa: E402
+from it2lab.common import geometry, lcm_url  # noqa: E402
 from it2lab import mcap_export as mx  # noqa: E402
 
 MAP = os.path.join(ROOT, "maps", "default.json")
@@ -35,7 +34,7 @@ case = cmocka_runner.collector(CASES)
 def recorded():
     """A short run (2 training episodes and the greedy one) recorded once."""
     if not os.path.exists(LOG):
-        subprocess.run([sys.executable, os.path.join(ROOT, "tools", "log"), "--out", LOG, "--",
+        subprocess.run([sys.executable, "-m", "it2lab", "log", "--out", LOG, "--",
                         "--map", MAP, "--algo", "it2fnn-q", "--episodes", "2", "--seed", "1",
                         "--quiet", "--out", os.path.join(TMP, "run")],
                        check=True, capture_output=True, timeout=120)
@@ -45,7 +44,7 @@ def recorded():
 def converted():
     out, bag = os.path.join(TMP, "run.mcap"), os.path.join(TMP, "bag")
     if not os.path.exists(out):
-        p = subprocess.run([sys.executable, "-m", "it2lab.mcap_export", recorded(), "--out", out,
+        p = subprocess.run([sys.executable, "-m", "it2lab", "mcap", recorded(), "--out", out,
                             "--ros2", bag], capture_output=True, text=True, timeout=120)
         assert p.returncode == 0, p.stderr
     return out, bag
@@ -144,7 +143,7 @@ def test_a_log_without_a_run_is_one_error_line_and_status_1():
     log = lcm.EventLog(empty, "w", overwrite=True)
     log.write_event(0, "OTHER", b"x")
     log.close()
-    p = subprocess.run([sys.executable, "-m", "it2lab.mcap_export", empty, "--out",
+    p = subprocess.run([sys.executable, "-m", "it2lab", "mcap", empty, "--out",
                         os.path.join(TMP, "e.mcap"), "--map", MAP], capture_output=True, text=True)
     assert p.returncode == 1 and len(p.stderr.strip().splitlines()) == 1, (p.returncode, p.stderr)
 
@@ -202,7 +201,7 @@ def ws_send_text(s, text):
 def test_a_websocket_client_of_the_live_server_receives_a_laser_scan():
     port = 20000 + int.from_bytes(os.urandom(2), "little") % 10000
     url = lcm_url.private_url()
-    server = subprocess.Popen([sys.executable, "-m", "it2lab.foxglove_live", "--map", MAP,
+    server = subprocess.Popen([sys.executable, "-m", "it2lab", "foxglove", "--map", MAP,
                                "--lcm", url, "--port", str(port)], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, text=True)
     replay = None
@@ -210,7 +209,7 @@ def test_a_websocket_client_of_the_live_server_receives_a_laser_scan():
         assert "serving" in server.stdout.readline()
         s = ws_connect(port)
         channels, sub = {}, None
-        replay = subprocess.Popen([sys.executable, os.path.join(ROOT, "tools", "replay"),
+        replay = subprocess.Popen([sys.executable, "-m", "it2lab", "replay",
                                    recorded(), "--lcm", url, "--speed", "4"],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 30

@@ -1,8 +1,8 @@
-"""Tests of the viewers and recorders: tools/viz geometry, tools/log,
-tools/replay, tools/render, and tools/watch and tools/spy in an Xvfb
+"""Tests of the viewers and recorders: tools/viz geometry, it2 log,
+it2 replay, it2 render, and it2 watch and it2 spy in an Xvfb
 display of their own, each against a real short run over a private LCM URL.
 
-Prints CMocka-like summary lines so tools/run-tests counts each case.
+Prints CMocka-like summary lines so scripts/run-tests counts each case.
 Usage: run_viz.py [SUBSTRING...]   (run only cases whose name holds one)
 """
 import json
@@ -16,12 +16,12 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
-from vizkit import (MAP, TMP, TOOLS, TYPES_JAR, Display, Listener, PortCollision,  # noqa: E402
+from vizkit import (IT2, MAP, TMP, TYPES_JAR, Display, Listener, PortCollision,  # noqa: E402
                     Recorded, colour_count, content_box, experiment, keep, need,
                     private_url, stop, tool)
 
-from viz import palette as P  # noqa: E402
-from viz import runlog, world  # noqa: E402
+from it2lab.viz import palette as P  # noqa: E402
+from it2lab.viz import runlog, world  # noqa: E402
 
 CASES = []
 case = cmocka_runner.collector(CASES)
@@ -247,7 +247,7 @@ def test_render_refuses_a_log_without_poses():
 
 def start_watch(disp, url, seconds):
     need_tk()
-    return subprocess.Popen([os.path.join(TOOLS, "watch"),
+    return subprocess.Popen([IT2, "watch",
                              "--lcm", url, "--map", MAP, "--seconds", str(seconds)],
                             env=disp.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
@@ -257,7 +257,7 @@ def need_tk():
     try:
         import tkinter  # noqa: F401
     except ImportError:
-        raise AssertionError("tkinter missing: `tools/deps.sh viz` could not install python3-tk")
+        raise AssertionError("tkinter missing: `scripts/deps.sh viz` could not install python3-tk")
 
 
 def wait_for_window(disp, timeout=10):
@@ -332,7 +332,7 @@ def test_watch_follows_a_replayed_log_and_publishes_nothing():
 @case
 def test_watch_without_a_display_fails_with_one_line():
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
-    p = subprocess.run([os.path.join(TOOLS, "watch"),
+    p = subprocess.run([IT2, "watch",
                         "--seconds", "1"], env=env, capture_output=True, text=True, timeout=30)
     assert p.returncode == 1, (p.returncode, p.stderr)
     assert p.stderr.startswith("error: watch: no display"), p.stderr
@@ -354,11 +354,11 @@ def text_bands(img, x0, x1, y0, y1):
 def test_spy_lists_every_channel_with_the_types_decoded():
     need("java")
     assert os.path.isfile(TYPES_JAR), \
-        "%s missing: no JDK to build it (`tools/deps.sh viz` installs one)" % TYPES_JAR
+        "%s missing: no JDK to build it (`scripts/deps.sh viz` installs one)" % TYPES_JAR
     url = private_url()
     log = open(os.path.join(TMP, "spy.out"), "w+")
     with Display() as disp:
-        spy = subprocess.Popen([os.path.join(TOOLS, "spy"),
+        spy = subprocess.Popen([IT2, "spy",
                                 "--lcm", url], env=disp.env, stdout=log, stderr=subprocess.STDOUT)
         try:
             before = wait_for_window(disp, 20)

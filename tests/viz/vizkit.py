@@ -14,11 +14,9 @@ import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOLS = os.path.join(ROOT, "tools")
-sys.path.insert(0, TOOLS)
-from common.lcm_url import private_url  # noqa: E402,F401  (the cases' URLs)
-LCM_PY = os.environ.get("IT2_LCM_PY", os.path.join(ROOT, "build", "host", "gen", "py"))
-sys.path.insert(0, LCM_PY)
+from it2lab.common.lcm_url import private_url  # noqa: E402,F401  (the cases' URLs)
+# `it2`, as the venv installs it (make it2)
+IT2 = os.path.join(os.environ.get("IT2_VENV") or os.path.join(ROOT, "build", "venv"), "bin", "it2")
 BUILD = os.environ.get("IT2_BUILD", os.path.join(ROOT, "build", "host"))
 TYPES_JAR = os.environ.get("IT2_TYPES_JAR",
                            os.path.join(BUILD, "gen", "java", "it2nav_types.jar"))
@@ -32,19 +30,19 @@ def pil_image():
     try:
         from PIL import Image
     except ImportError as e:
-        raise AssertionError("%s: `pip install -r tools/viz/requirements.txt` (make viz) did not"
+        raise AssertionError("%s: the viz extra (make it2) did not"
                              " install pillow" % e)
     return Image
 
 
 def need(exe, group="viz"):
     path = shutil.which(exe)
-    assert path, "%s not found: `tools/deps.sh %s` could not install it" % (exe, group)
+    assert path, "%s not found: `scripts/deps.sh %s` could not install it" % (exe, group)
     return path
 
 
 def tool(name, *args, timeout=60, **kw):
-    return subprocess.run([os.path.join(TOOLS, name)] + list(args), capture_output=True,
+    return subprocess.run([IT2, name] + list(args), capture_output=True,
                           text=True, timeout=timeout, **kw)
 
 
@@ -68,7 +66,7 @@ def experiment(url, out, episodes=2, seed=1):
 
 
 class Recorded:
-    """A short run recorded once per suite with tools/log."""
+    """A short run recorded once per suite with it2 log."""
     _one = None
 
     def __init__(self):
@@ -79,7 +77,7 @@ class Recorded:
         self.proc = tool("log", "--out", self.log, "--",
                          *experiment_args(self.run_dir, episodes=3), timeout=120)
         self.seconds = time.monotonic() - t0
-        assert self.proc.returncode == 0, "tools/log failed: %s%s" % (self.proc.stdout,
+        assert self.proc.returncode == 0, "it2 log failed: %s%s" % (self.proc.stdout,
                                                                       self.proc.stderr)
 
     @classmethod
@@ -158,7 +156,7 @@ def stop(proc, timeout=5):
 
 def colour_count(img, hex_colour, tol=24):
     """Pixels within tol (per channel) of the colour."""
-    from viz.palette import rgb
+    from it2lab.viz.palette import rgb
     r0, g0, b0 = rgb(hex_colour)
     n = 0
     for r, g, b in img.getdata():
@@ -184,8 +182,8 @@ class Listener:
 
     def __init__(self, url):
         import lcm
-        from viz import boot
-        self.lc = lcm.LCM(boot.listen_url(url))
+        from it2lab.common import lcm_url
+        self.lc = lcm.LCM(lcm_url.listen_url(url))
         self.counts = collections.Counter()
         self.lc.subscribe("IT2_.*", self._on).set_queue_capacity(100000)
         self._stop = False

@@ -1,14 +1,14 @@
 """The firmware's learners against deep RL on the same maps, seeds and
 environment-step budgets (docs/results.md, "Deep RL").
 
-  build/venv/bin/python -m it2lab.compare firmware --out DIR [--algos it2fnn-q,fnn-q81,bp-q]
+  it2 compare firmware --out DIR [--algos it2fnn-q,fnn-q81,bp-q]
         [--seeds 1-10] [--jobs 2]
-  build/venv/bin/python -m it2lab.compare report --drl DIR --firmware DIR --out DIR
+  it2 compare report --drl DIR --firmware DIR --out DIR
 
-firmware: on each shipped map, tools/experiment --transport inproc with
+firmware: on each shipped map, it2 run --transport inproc with
 --episodes 1500 --eval-every 5 per algorithm and seed (a greedy evaluation
 every 5 training episodes, the curve in environment steps: the training
-steps done before each); across generated maps, tools/curriculum (10 maps,
+steps done before each); across generated maps, it2 curriculum (10 maps,
 10 and 100 episodes each: the 1 x and 10 x budgets) and the greedy run of
 its parameters on each shipped map. Resumable.
 
@@ -16,7 +16,7 @@ report: per map, algorithm and budget (1 x = 26,000 environment steps,
 IT2FNN-Q's 100 training episodes on the default map; 10 x), over the seeds:
 greedy success at the budget (Wilson 95 % interval), Fisher's exact test
 against IT2FNN-Q, collisions in training and in greedy runs, the path
-against the shortest (tools/planner), the steps until the greedy policy
+against the shortest (it2 planner), the steps until the greedy policy
 first reached the goal, wall and CPU time, parameters, bytes and flops per
 step. Writes DIR/comparison.md, DIR/comparison.json and DIR/curves.png.
 """
@@ -30,22 +30,19 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-from paper.stats import mean_ci, median_ci, wilson  # noqa: E402
-from paper.sweep import parse_seeds  # noqa: E402
+from it2lab.common import algos, paths
+from it2lab.study.stats import mean_ci, median_ci, wilson
+from it2lab.study.sweep import parse_seeds
+
+ROOT = paths.ROOT
 
 SHIPPED = ("default", "cluttered", "corridor")
 UNIT_STEPS = 26000
 BUDGETS = (1, 10)
 EPISODES = 1500
 EVAL_EVERY = 5
-COLOR = {"it2fnn-q": "tab:orange", "fnn-q81": "tab:blue", "bp-q": "tab:brown",
-         "stream-q": "tab:green", "dqn-default": "tab:red", "ppo-default": "tab:purple",
-         "dqn-tuned": "tab:pink", "ppo-tuned": "tab:gray"}
-LABEL = {"it2fnn-q": "IT2FNN-Q", "fnn-q81": "FNN-Q81", "bp-q": "BP-Q", "stream-q": "StreamQ",
-         "dqn-default": "DQN", "ppo-default": "PPO", "dqn-tuned": "DQN (tuned)",
-         "ppo-tuned": "PPO (tuned)"}
+COLOR = algos.COLOR
+LABEL = algos.LABEL
 
 
 def timed_run(cmd, log):
@@ -60,23 +57,23 @@ def timed_run(cmd, log):
 
 
 def firmware_jobs(a):
-    exp = os.path.join(ROOT, "tools", "experiment")
-    cur = os.path.join(ROOT, "tools", "curriculum")
+    exp = paths.it2("run")
+    cur = paths.it2("curriculum")
     for algo in a.algos:
         for seed in a.seeds:
             for m in SHIPPED:
                 out = os.path.join(a.out, algo, m, "seed%d" % seed)
-                yield out, [[exp, "--map", os.path.join(ROOT, "maps", m + ".json"), "--algo", algo,
+                yield out, [[*exp, "--map", os.path.join(ROOT, "maps", m + ".json"), "--algo", algo,
                              "--episodes", str(EPISODES), "--eval-every", str(EVAL_EVERY),
                              "--seed", str(seed), "--transport", "inproc", "--quiet",
                              "--out", out]]
             for budget in BUDGETS:
                 out = os.path.join(a.out, algo, "mapgen", "%dx" % budget, "seed%d" % seed)
-                cmds = [[cur, "--algo", algo, "--seed", str(seed), "--maps", "10",
+                cmds = [[*cur, "--algo", algo, "--seed", str(seed), "--maps", "10",
                          "--episodes-per-map", str(10 * budget), "--transport", "inproc",
                          "--quiet", "--out", os.path.join(out, "curriculum")]]
                 for m in SHIPPED:
-                    cmds.append([exp, "--map", os.path.join(ROOT, "maps", m + ".json"), "--algo",
+                    cmds.append([*exp, "--map", os.path.join(ROOT, "maps", m + ".json"), "--algo",
                                  algo, "--episodes", "0", "--seed", str(seed), "--params-in",
                                  os.path.join(out, "curriculum", "params.bin"), "--transport",
                                  "inproc", "--quiet", "--out", os.path.join(out, "eval", m)])
@@ -118,9 +115,8 @@ def read(path):
 
 
 def shortest(m):
-    """tools/planner's shortest path on a shipped map, metres."""
-    p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "planner"),
-                        os.path.join(ROOT, "maps", m + ".json")], capture_output=True, text=True,
+    """it2 planner's shortest path on a shipped map, metres."""
+    p = subprocess.run(paths.it2("planner", os.path.join(ROOT, "maps", m + ".json")), capture_output=True, text=True,
                        check=True)
     return float(p.stdout.split()[0])
 
@@ -351,7 +347,7 @@ def plot(curves, path):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2lab.compare", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="it2 compare", description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     f = sub.add_parser("firmware")
     f.add_argument("--out", required=True)
@@ -367,7 +363,3 @@ def main(argv):
         a.algos, a.seeds = a.algos.split(","), parse_seeds(a.seeds)
         return firmware(a)
     return report(a)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -3,16 +3,16 @@ environment the firmware's learners face, with greedy evaluations along
 the way, written as result.json in the form of the project's other runs
 (docs/results.md, "Deep RL"). Needs build/venv-drl (`make drl`).
 
-  build/venv-drl/bin/python -m it2lab.drl run --algo dqn|ppo [--setting default|tuned]
+  build/venv-drl/bin/it2 drl run --algo dqn|ppo [--setting default|tuned]
         --map FILE [--maps-from-mapgen N] --seed S --steps N [--eval-every K] --out DIR
-  build/venv-drl/bin/python -m it2lab.drl study --out DIR [--jobs 2] [--budgets 1:1-10,10:1-5]
+  build/venv-drl/bin/it2 drl study --out DIR [--jobs 2] [--budgets 1:1-10,10:1-5]
         [--settings default,tuned] [--maps default,cluttered,corridor,mapgen]
 
 run: one training run. Every --eval-every environment steps (and at the
 end) the policy acts greedily (deterministic=True) for one episode on
 each evaluation map; each is recorded with its outcome, steps and path
-length. --maps-from-mapgen N trains across N generated maps (tools/mapgen
-seeds 1,000,000 + 1000 S + i, as tools/curriculum), switching map every
+length. --maps-from-mapgen N trains across N generated maps (it2 mapgen
+seeds 1,000,000 + 1000 S + i, as it2 curriculum), switching map every
 10 episodes, and evaluates on the shipped maps: zero-shot.
 
 result.json: {"algo", "setting", "seed", "steps", "maps", "evals": [{"steps",
@@ -31,11 +31,16 @@ import subprocess
 import sys
 import time
 
-import numpy as np
+from it2lab.common.extras import Missing
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-from paper.sweep import parse_seeds  # noqa: E402
+try:
+    import numpy as np
+except ModuleNotFoundError as e:    # `it2 drl --help` without the drl extra
+    np = Missing(e)
+
+from it2lab.common import atomic
+from it2lab.common.paths import ROOT, it2
+from it2lab.study.sweep import parse_seeds
 
 SHIPPED = ("default", "cluttered", "corridor")
 MAP_SEED_BASE = 1_000_000
@@ -70,23 +75,18 @@ def sha256(path):
 
 
 def write_json(path, doc):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(doc, f, separators=(", ", ": "))
-        f.write("\n")
-    os.replace(tmp, path)
+    atomic.write_json(path, doc)
 
 
 def generated_maps(out, seed, n):
-    """tools/mapgen's maps for a zero-shot run's training, as tools/curriculum draws them."""
+    """it2 mapgen's maps for a zero-shot run's training, as it2 curriculum draws them."""
     os.makedirs(out, exist_ok=True)
     paths = []
     for i in range(n):
         s = MAP_SEED_BASE + 1000 * seed + i
         path = os.path.join(out, "gen-%d.json" % s)
         if not os.path.exists(path):
-            subprocess.run([sys.executable, os.path.join(ROOT, "tools", "mapgen"), "--seed",
-                            str(s), "--out", path], check=True, capture_output=True)
+            subprocess.run(it2("mapgen", "--seed", str(s), "--out", path), check=True, capture_output=True)
         paths.append(path)
     return paths
 
@@ -234,7 +234,7 @@ def study(a):
                     if os.path.exists(os.path.join(out, "result.json")):
                         continue
                     steps = a.unit_steps * budget
-                    cmd = [sys.executable, "-m", "it2lab.drl", "run", "--algo", algo,
+                    cmd = it2("drl", "run") + ["--algo", algo,
                            "--setting", setting, "--seed", str(s), "--steps", str(steps),
                            "--eval-every", str(max(1000, steps // 50)), "--out", out]
                     cmd += (["--maps-from-mapgen", "10", "--map", "none"] if m == "mapgen"
@@ -255,7 +255,7 @@ def study(a):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2lab.drl", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="it2 drl", description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
     r.add_argument("--algo", choices=("dqn", "ppo"), required=True)
@@ -285,7 +285,3 @@ def main(argv):
         budget, _, seeds = item.partition(":")
         a.plan.append((int(budget), a.maps.split(","), parse_seeds(seeds or "1-10")))
     return study(a)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

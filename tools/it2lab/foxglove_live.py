@@ -2,7 +2,7 @@
 served over the Foxglove WebSocket protocol (foxglove-sdk's server), on
 the channels of it2lab.mcap_export (docs/viewers.md).
 
-  build/venv/bin/python -m it2lab.foxglove_live --map MAP [--lcm URL] [--port 8765]
+  it2 foxglove --map MAP [--lcm URL] [--port 8765]
         [--host 127.0.0.1] [--range-origin centre|surface]
 
 Open Foxglove, "Open connection", ws://HOST:PORT (docs/foxglove-layout.json
@@ -59,7 +59,7 @@ class Live:
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2lab.foxglove_live", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="it2 foxglove", description=__doc__.split("\n")[0])
     ap.add_argument("--map", required=True)
     ap.add_argument("--lcm", default=DEFAULT_URL, help="LCM URL (default: LCM's)")
     ap.add_argument("--host", default="127.0.0.1")
@@ -111,7 +111,3 @@ def main(argv):
     finally:
         server.stop()
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -21,7 +21,7 @@ smallest range), "pose" (x, y, theta), "step", "action" (the action driven:
 the shield may replace the one asked for), "shielded", "goal" and
 "collision" (what the move ended in).
 
-reset(seed=S) starts the noise streams from S itself, as `tools/experiment
+reset(seed=S) starts the noise streams from S itself, as `it2 run
 --seed S` starts its first episode; reset() draws the next seed from the
 environment's generator. Same seed and actions, same observations, bit for
 bit.
@@ -36,11 +36,11 @@ import gymnasium
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from common import robot   # hal.h's robot block: the beams, the actions, D
+from it2lab.common import paths, robot   # hal.h's robot block: the beams, the actions, D
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-LIB = os.environ.get("IT2_ENV_LIB", os.path.join(ROOT, "build", "host", "libit2env.so"))
-DEFAULT_MAP = os.path.join(ROOT, "maps", "default.json")
+ROOT = paths.ROOT
+LIB = os.environ.get("IT2_ENV_LIB", os.path.join(paths.BUILD, "libit2env.so"))
+DEFAULT_MAP = paths.DEFAULT_MAP
 
 N_OBS = robot.BEAMS + 2   # env/it2env.h's IT2ENV_OBS: the ranges, goal distance, bearing
 N_ACTIONS = robot.ACTIONS

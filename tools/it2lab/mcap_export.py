@@ -1,7 +1,7 @@
 """A run's LCM log as an MCAP file that Foxglove opens, and as a ROS 2 bag
 (MCAP storage) that ROS 2 tools and RViz read (docs/viewers.md).
 
-  build/venv/bin/python -m it2lab.mcap_export LOG --out FILE.mcap [--ros2 DIR]
+  it2 mcap LOG --out FILE.mcap [--ros2 DIR]
         [--map MAP] [--range-origin centre|surface]
 
 Foxglove MCAP, Foxglove's schemas (foxglove-sdk):
@@ -18,8 +18,8 @@ tf2_msgs/msg/TFMessage.
 Time is the run's simulated time (utime, from 0): a lockstep run has no
 wall clock worth keeping, and simulated time never goes back. Each frame,
 pose and command is written once (resends and the done frame dropped);
-messages of another run on the same URL are left out, as tools/render
-does. MAP defaults to the one beside the log (LOG.json, tools/log).
+messages of another run on the same URL are left out, as it2 render
+does. MAP defaults to the one beside the log (LOG.json, it2 log).
 Exit status: 0, 1 on an unreadable log, 2 on bad usage.
 """
 import argparse
@@ -28,12 +28,13 @@ import math
 import os
 import sys
 
-import numpy as np
+from it2lab.common import geometry, lcmwire, robot
+from it2lab.common.extras import Missing
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
-sys.path.insert(0, os.environ.get("IT2_LCM_PY", os.path.join(ROOT, "build", "host", "gen", "py")))
-from common import geometry, lcmwire, robot  # noqa: E402
+try:
+    import numpy as np
+except ModuleNotFoundError as e:    # `it2 mcap --help` without the mcap extra
+    np = Missing(e)
 
 EVENT_KINDS = {0: "start", 1: "goal", 2: "collision", 3: "timeout", 4: "aborted"}
 FAN = math.radians(robot.BEAM_FAN_DEG) / 2.0
@@ -315,7 +316,7 @@ def map_of(log, given):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2lab.mcap_export", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="it2 mcap", description=__doc__.split("\n")[0])
     ap.add_argument("log")
     ap.add_argument("--out", required=True, help="the Foxglove MCAP file to write")
     ap.add_argument("--ros2", metavar="DIR", help="also a ROS 2 bag (MCAP storage) in DIR")
@@ -325,7 +326,7 @@ def main(argv):
     a = ap.parse_args(argv)
     path = map_of(a.log, a.map)
     if not path:
-        ap.error("no map: give --map (LOG.json, which tools/log writes, names none)")
+        ap.error("no map: give --map (LOG.json, which it2 log writes, names none)")
     try:
         m = geometry.load_map(path)
         run = read_log(a.log)
@@ -347,7 +348,3 @@ def main(argv):
         line += "; ROS 2 bag %s (%s)" % (a.ros2, ", ".join("%s %d" % kv for kv in rc.items()))
     print(line)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
