@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Install the Debian packages a make target needs, only those missing.
-# Usage: tools/deps.sh [--no-sudo] GROUP...   (groups: unit, test, mcu, flash, viz, fuzz, lint)
+# Usage: scripts/deps.sh [--no-sudo] GROUP...   (groups: unit, test, mcu, flash, viz, fuzz, lint)
 #   unit: build and run the unit tests (a C compiler and CMocka);
 #   test: build and run the host tree (libssl-dev: the messages' HMAC tags);
 #   mcu: Cortex-M4F toolchain and QEMU;
@@ -28,7 +28,7 @@ if [[ ${1:-} == --no-sudo ]]; then no_sudo=1; shift; fi
 
 want=()
 for g in "$@"; do
-  [[ -n "${GROUP[$g]+x}" ]] || { echo "error: tools/deps.sh: unknown group '$g'" >&2; exit 2; }
+  [[ -n "${GROUP[$g]+x}" ]] || { echo "error: scripts/deps.sh: unknown group '$g'" >&2; exit 2; }
   for p in ${GROUP[$g]}; do want+=("$p"); done
 done
 

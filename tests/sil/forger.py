@@ -22,7 +22,6 @@ import json
 import os
 import signal
 import struct
-import sys
 
 import lcm
 from it2nav import motor_command_t, sensor_frame_t

@@ -30,7 +30,6 @@ import os
 import random
 import signal
 import struct
-import sys
 
 import lcm
 from it2nav import motor_command_t, sensor_frame_t

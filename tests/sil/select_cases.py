@@ -4,6 +4,7 @@ through it2 run with the real pair."""
 import json
 import os
 import subprocess
+import sys
 import tempfile
 
 from runner import case

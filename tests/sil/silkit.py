@@ -13,7 +13,6 @@ import json
 import math
 import os
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -25,7 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 MAPS = os.path.join(ROOT, "tests", "sil", "maps")
 
 # The robot's numbers and the map geometry: hal.h's robot block through
-# tools/common (robot.py, geometry.py), never a copy.
+# it2lab.common (robot, geometry), never a copy.
 from it2lab.common import geometry, lcmwire, robot  # noqa: E402
 
 RADIUS = robot.ROBOT_RADIUS_M

@@ -1,4 +1,4 @@
-"""Tests of the viewers and recorders: tools/viz geometry, it2 log,
+"""Tests of the viewers and recorders: it2lab.viz geometry, it2 log,
 it2 replay, it2 render, and it2 watch and it2 spy in an Xvfb
 display of their own, each against a real short run over a private LCM URL.
 

@@ -27,7 +27,6 @@ import math
 import os
 import resource
 import subprocess
-import sys
 import time
 
 from it2lab.common import algos, paths

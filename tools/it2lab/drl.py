@@ -28,7 +28,6 @@ import json
 import math
 import os
 import subprocess
-import sys
 import time
 
 from it2lab.common.extras import Missing

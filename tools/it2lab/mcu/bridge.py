@@ -63,7 +63,6 @@ Needs the venv's lcm module and the generated types (`make lcm-types`)."""
 import argparse
 import collections
 import json
-import os
 import select
 import socket
 import struct

@@ -27,7 +27,6 @@ import os
 import re
 import struct
 import subprocess
-import sys
 import time
 import zlib
 

@@ -12,7 +12,6 @@ counts, and drawn as two panels into --png (needs the paper extra, matplotlib). 
 """
 import argparse
 import math
-import os
 import sys
 
 from it2lab.study import stats, sweep

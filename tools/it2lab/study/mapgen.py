@@ -13,7 +13,6 @@ Prints "FILE: NAME, W x H m, N obstacles, shortest path L m".
 Exit status: 0 written, 1 no solvable map in 50 draws, 2 bad usage.
 """
 import argparse
-import json
 import math
 import os
 import random

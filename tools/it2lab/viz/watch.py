@@ -17,11 +17,9 @@ check (docs/simulator.md) are counted and never drawn.
 import argparse
 import collections
 import math
-import os
 import select
 import signal
 import struct
-import sys
 import time
 import tkinter as tk
 
