@@ -423,6 +423,35 @@ def test_planner_refuses_a_missing_map_with_status_2():
 
 
 @case
+def test_the_old_tool_paths_run_it2_from_any_directory():
+    a, b = os.path.join(TMP, "shim-a.json"), os.path.join(TMP, "shim-b.json")
+    assert tool("mapgen", "--seed", "21", "--out", a)[0] == 0
+    p = subprocess.run([os.path.join(ROOT, "tools", "mapgen"), "--seed", "21", "--out", b],
+                       capture_output=True, text=True, timeout=120, cwd=TMP)
+    assert p.returncode == 0, p.stderr
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        assert fa.read() == fb.read(), "tools/mapgen and it2 mapgen wrote different maps"
+    for name, sub in (("experiment", "run"), ("sweep", "sweep"), ("curriculum", "curriculum"),
+                      ("zeroshot", "zeroshot"), ("pil", "pil")):
+        p = subprocess.run([os.path.join(ROOT, "tools", name), "--help"], capture_output=True,
+                           text=True, timeout=60, cwd=TMP)
+        assert p.returncode == 0 and p.stdout.startswith("usage: it2 %s" % sub), \
+            "tools/%s --help: exit %d, %r" % (name, p.returncode, (p.stdout + p.stderr)[:200])
+
+
+@case
+def test_it2_lists_every_subcommand_with_one_line_each():
+    p = subprocess.run(IT2 + ["--help"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    names = [line.strip().split("  ")[0] for line in p.stdout.splitlines() if line.startswith("  ")]
+    for name in ("run", "sweep", "zeroshot", "curriculum", "learning-speed", "type2", "mapgen",
+                 "planner", "map check", "figures", "watch", "spy", "log", "replay", "render",
+                 "pil", "soak", "mcap", "foxglove", "mcu size", "mcu profile", "mcu bench",
+                 "mcu bridge", "drl", "compare"):
+        assert name in names, "%s missing from `it2 --help`:\n%s" % (name, p.stdout)
+
+
+@case
 def test_map_check_says_ok_for_every_shipped_map():
     for path in SHIPPED:
         rc, so, se = tool("map", "check", path)

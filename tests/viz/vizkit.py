@@ -57,7 +57,7 @@ class PortCollision(Exception):
 
 
 def experiment(url, out, episodes=2, seed=1):
-    p = tool("experiment", *experiment_args(out, episodes, seed), "--lcm", url, timeout=120)
+    p = tool("run", *experiment_args(out, episodes, seed), "--lcm", url, timeout=120)
     if p.returncode != 0 and "bind: Address already in use" in p.stderr:
         raise PortCollision("%s: %s" % (url, p.stderr.strip().splitlines()[0]))
     assert p.returncode == 0, "experiment failed: %s" % p.stderr
