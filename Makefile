@@ -82,7 +82,7 @@ RUN_TESTS = IT2_FW_LIB=$(FW_LIB) IT2NAV_BIN=$(abspath $(HOST)/it2nav) \
 .DEFAULT_GOAL := help
 
 help: ## list the targets
-	@grep -hE '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | \
+	@grep -hE '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
 	  awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
 
 # Every group the tests use, in one call: one `apt-get update` at most.

@@ -46,7 +46,7 @@ $(SIM): $(SIM_PROG_SRCS:%.cpp=$(HOST)/obj/%.o) $(SIM_LIB)
 $(SIL_RUNNER): $(SIL_SRCS) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) $(IT2_STAMP) | lcm-net
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
-	  'IT2SIM=$(abspath $(SIM)) IT2NAV=$(abspath $(HOST)/it2nav) PYTHONPATH=$(abspath $(LCM_PY_DIR)) \' \
+	  'IT2SIM=$(abspath $(SIM)) IT2NAV_BIN=$(abspath $(HOST)/it2nav) PYTHONPATH=$(abspath $(LCM_PY_DIR)) \' \
 	  '  exec $(abspath $(VENV_PY)) $(abspath tests/sil/run_sil.py) "$$@"' > $@
 	@chmod +x $@
 

@@ -17,7 +17,7 @@ from it2nav import motor_command_t, sensor_frame_t
 from runner import case, port
 from silkit import ROOT, lcm_url, lcmwire
 
-IT2NAV = os.environ.get("IT2NAV", os.path.join(ROOT, "build", "host", "it2nav"))
+IT2NAV = os.environ.get("IT2NAV_BIN", os.path.join(ROOT, "build", "host", "it2nav"))
 EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
 HERE = os.path.dirname(os.path.abspath(__file__))
 

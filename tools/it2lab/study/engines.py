@@ -40,8 +40,9 @@ import sys
 import tempfile
 import time
 
+from it2lab.common import atomic
+
 ENGINES = ("local", "ray")
-RAY_VERSION = "2.60.0"      # the pin of mk/paper.mk (RAY_VERSION)
 TASK_CPUS = 1
 OBJECT_STORE_BYTES = 128 * 1024 * 1024   # results are kilobytes; Ray's floor is 75 MiB
 
@@ -55,7 +56,7 @@ def import_ray():
         import ray
     except ImportError as e:
         raise EngineError("--engine ray: ray is not importable by %s (%s); `make ray` installs "
-                          "ray==%s into build/venv" % (sys.executable, e, RAY_VERSION))
+                          "it (the ray extra) into build/venv" % (sys.executable, e))
     return ray
 
 
@@ -155,11 +156,7 @@ def _remove_stale_task_dirs():
 
 # ---------------------------------------------------------------- on the driver
 
-def _write_bytes(path, data):
-    tmp = path + ".tmp"
-    with open(tmp, "wb") as f:
-        f.write(data)
-    os.replace(tmp, path)
+_write_bytes = atomic.write
 
 
 def _version_of(data):
