@@ -56,8 +56,7 @@ static int run(struct it2_app *app, it2sim_handle *sim, const struct run_opts *o
     }
     int err = it2_app_run(app);
     hal_deinit();
-    run_app_counters(stderr, app);
-    fputc('\n', stderr);
+    run_app_counters(stderr, app, NULL, NULL, 0u, o->verbose);
     if (err < 0) {
         fprintf(stderr, "error: " WHO ": control loop stopped (%s)\n", it2_strerror(err));
         return 1;
@@ -83,7 +82,7 @@ int main(int argc, char **argv)
     char run_word[] = "run";
     argv[k] = run_word;
     struct run_opts o;
-    int r = run_opts_parse(argc - k, argv + k, "params-in,params-out", &o);
+    int r = run_opts_parse(argc - k, argv + k, "params-in,params-out,verbose", &o);
     if (r != 0) {
         return r > 0 ? 0 : 2;
     }

@@ -287,6 +287,19 @@ def test_short_training_run_writes_a_valid_result():
 
 
 @case
+def test_a_clean_run_prints_no_counters_line_unless_verbose():
+    with tempfile.TemporaryDirectory() as tmp:
+        for transport in ("lcm", "inproc"):
+            # noise 0: noisy ranges past the sensor's reach are clamped, and counted
+            quiet = experiment(tmp, noise="0", extra=("--transport", transport))
+            loud = experiment(tmp, noise="0", extra=("--transport", transport, "--verbose"))
+            assert quiet.returncode == 0 and loud.returncode == 0, (quiet.stderr, loud.stderr)
+            assert "counters:" not in quiet.stderr, (transport, quiet.stderr)
+            lines = [l for l in loud.stderr.splitlines() if l.startswith("it2nav: counters:")]
+            assert len(lines) == 1 and " frames=" in lines[0], (transport, loud.stderr)
+
+
+@case
 def test_result_records_the_resolved_settings_map_hash_and_version():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, extra=("--k-obs", "0.05", "--range-origin", "surface"))

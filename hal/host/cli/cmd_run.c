@@ -15,22 +15,22 @@
 
 /* The firmware's counters and what the binding kept from the bus, once,
  * on one line. */
-static void run_counters(const struct it2_app *app)
+static void run_counters(const struct it2_app *app, int verbose)
 {
+    static const char *const names[] = { "host_frames", "host_repeats", "host_stale",
+                                         "host_corrupt", "host_claims", "host_bad_tag" };
     struct hal_host_stats hs;
     hal_host_stats(&hs);
-    run_app_counters(stderr, app);
-    fprintf(stderr, " host_frames=%lu host_repeats=%lu host_stale=%lu host_corrupt=%lu "
-            "host_claims=%lu host_bad_tag=%lu\n", (unsigned long)hs.frames,
-            (unsigned long)hs.repeats, (unsigned long)hs.stale, (unsigned long)hs.corrupt,
-            (unsigned long)hs.claims, (unsigned long)hs.bad_tag);
+    const uint32_t values[] = { hs.frames, hs.repeats, hs.stale, hs.corrupt, hs.claims,
+                                hs.bad_tag };
+    run_app_counters(stderr, app, names, values, 6u, verbose);
 }
 
 int cmd_run(int argc, char **argv)
 {
     struct run_opts o;
     static struct it2_app app;
-    int r = run_opts_parse(argc, argv, "lcm,params-in,params-out,key-file,insecure", &o);
+    int r = run_opts_parse(argc, argv, "lcm,params-in,params-out,key-file,insecure,verbose", &o);
     if (r != 0) {
         return r > 0 ? 0 : 2;
     }
@@ -67,7 +67,7 @@ int cmd_run(int argc, char **argv)
     }
     int err = it2_app_run(&app);
     hal_deinit();
-    run_counters(&app);
+    run_counters(&app, o.verbose);
     if (err == IT2_E_TIMEOUT) {
         fprintf(stderr, "error: it2nav run: no sensor frame within %g s on %s: "
                 "motors stopped (is the simulator running?)\n",

@@ -1,5 +1,7 @@
 #include "run_app.h"
 
+#include <string.h>
+
 #include "app/it2_models.h"
 #include "hal_host.h"
 #include "it2_err.h"
@@ -18,13 +20,36 @@ int run_app_params(struct it2_app *app, const char *path, int save, const char *
     return err;
 }
 
-void run_app_counters(FILE *to, const struct it2_app *app)
+/* Counters that count the work itself, not something that went wrong
+ * (a controller claims the run once it hears it). */
+static int counts_work(const char *name)
 {
-    const char *names[32];
-    uint32_t values[32];
-    unsigned n = it2_app_counters(app, names, values, 32u);
+    return !strcmp(name, "frames") || !strcmp(name, "updates") ||
+           !strcmp(name, "host_frames") || !strcmp(name, "host_claims");
+}
+
+void run_app_counters(FILE *to, const struct it2_app *app, const char *const *host_names,
+                      const uint32_t *host_values, unsigned n_host, int verbose)
+{
+    enum { MAX = 48 };
+    const char *names[MAX];
+    uint32_t values[MAX];
+    unsigned n = it2_app_counters(app, names, values, MAX);
+    n = n < MAX ? n : MAX;
+    for (unsigned i = 0; i < n_host && n < MAX; i++, n++) {
+        names[n] = host_names[i];
+        values[n] = host_values[i];
+    }
+    int unusual = 0;
+    for (unsigned i = 0; i < n; i++) {
+        unusual |= values[i] != 0u && !counts_work(names[i]);
+    }
+    if (!verbose && !unusual) {
+        return;
+    }
     fprintf(to, "it2nav: counters:");
-    for (unsigned i = 0; i < n && i < 32u; i++) {
+    for (unsigned i = 0; i < n; i++) {
         fprintf(to, " %s=%lu", names[i], (unsigned long)values[i]);
     }
+    fputc('\n', to);
 }

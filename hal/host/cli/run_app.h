@@ -12,9 +12,12 @@
  * who ("it2nav run"), the file and why; returns the firmware's error. */
 int run_app_params(struct it2_app *app, const char *path, int save, const char *who);
 
-/* What the loop made of its input, as " name=value" pairs after
- * "it2nav: counters:", without the end of the line: the binding may add
- * its own (docs/design.md, "Bad input"). */
-void run_app_counters(FILE *to, const struct it2_app *app);
+/* What the loop made of its input, with the binding's own counters
+ * (host: NULL/0 for none), on one line "it2nav: counters: name=value ..."
+ * (docs/design.md, "Bad input"). A clean run moves only the frame and
+ * update counts, so the line is printed only when another counter is
+ * non-zero, or always if verbose. */
+void run_app_counters(FILE *to, const struct it2_app *app, const char *const *host_names,
+                      const uint32_t *host_values, unsigned n_host, int verbose);
 
 #endif /* IT2NAV_RUN_APP_H */

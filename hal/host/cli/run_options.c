@@ -27,6 +27,7 @@ static const struct host_opt host_opts[] = {
     { "wire", NULL, "print the MCU's CONFIG payload in hex instead of JSON" },
     { "key-file", "FILE", "the run's 32-byte key (mode 0600): sign and check every message" },
     { "insecure", NULL, "no key: unauthenticated messages, anyone on the bus can drive" },
+    { "verbose", NULL, "print the counters line even when only frames and updates moved" },
 };
 
 #define N_HOST_OPTS (sizeof host_opts / sizeof host_opts[0])
@@ -102,8 +103,10 @@ static int option_error(const char *command, const struct it2_option *opt, const
         fprintf(stderr, "error: it2nav %s: --%s: unknown algorithm '%s' (it2fnn-q, fnn-q, fnn-q81, bp-q, stream-q)\n",
                 command, opt->name, value);
     } else if (opt->type == IT2_OPT_U32 || opt->type == IT2_OPT_U16) {
+        /* The table's bounds are floats: UINT32_MAX reads back one larger. */
+        double hi = (double)opt->hi >= 4294967295.0 ? 4294967295.0 : (double)opt->hi;
         fprintf(stderr, "error: it2nav %s: --%s: '%s' is not an integer in [%.0f, %.0f]\n",
-                command, opt->name, value, (double)opt->lo, (double)opt->hi);
+                command, opt->name, value, (double)opt->lo, hi);
     } else if (opt->type == IT2_OPT_MS) {
         fprintf(stderr, "error: it2nav %s: --%s: '%s' is not a number of seconds in [%g, %g]\n",
                 command, opt->name, value, (double)opt->lo / 1000.0, (double)opt->hi / 1000.0);
@@ -126,6 +129,8 @@ static int host_option(const char *name, const char *value, struct run_opts *o)
         o->key_file = value;
     } else if (!strcmp(name, "insecure")) {
         o->insecure = 1;
+    } else if (!strcmp(name, "verbose")) {
+        o->verbose = 1;
     } else {
         o->wire = 1;
     }

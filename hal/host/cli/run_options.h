@@ -15,6 +15,7 @@ struct run_opts {
     int wire;                 /* `config --wire`: the CONFIG payload in hex */
     const char *key_file;     /* `run --key-file`: the run's key */
     int insecure;             /* `run --insecure`: no key */
+    int verbose;              /* `--verbose`: the counters line even on a clean run */
     struct it2_run_cfg run;   /* what the firmware is given, unchanged */
 };
 
