@@ -348,6 +348,19 @@ def test_a_bad_option_or_map_stops_before_anything_starts():
 
 
 @case
+def test_params_of_another_algorithm_stop_the_run_before_it_starts_naming_both_kinds():
+    with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+        assert experiment(a, 5, noise="0", extra=("--transport", "inproc")).returncode == 0
+        out = os.path.join(b, "out")
+        p = experiment(out, 5, algo="fnn-q", extra=(
+            "--episodes", "0", "--params-in", os.path.join(a, "params.bin")))
+        assert p.returncode == 2, (p.returncode, p.stderr)
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and "holds it2fnn-q" in lines[0] and "needs fnn-q" in lines[0], lines
+        assert not os.path.exists(out)
+
+
+@case
 def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         assert experiment(a, 5, noise="0").returncode == 0

@@ -8,11 +8,21 @@
 
 static uint8_t run_blob[IT2_MODELS_MAX_BLOB];
 
-int run_app_params(struct it2_app *app, const char *path, int save, const char *who)
+int run_app_load(struct it2_app *app, const char *path)
 {
     hal_host_store_configure(path, "it2nav");
-    int err = save ? it2_app_save(app, run_blob, sizeof run_blob)
-                   : it2_app_load(app, run_blob, sizeof run_blob);
+    return it2_app_load(app, run_blob, sizeof run_blob);
+}
+
+int run_app_params(struct it2_app *app, const char *path, int save, const char *who)
+{
+    int err;
+    if (save) {
+        hal_host_store_configure(path, "it2nav");
+        err = it2_app_save(app, run_blob, sizeof run_blob);
+    } else {
+        err = run_app_load(app, path);
+    }
     if (err < 0) {
         fprintf(stderr, "error: %s: %s: cannot %s parameters (%s)\n", who, path,
                 save ? "save" : "load", it2_strerror(err));

@@ -12,6 +12,9 @@
  * who ("it2nav run"), the file and why; returns the firmware's error. */
 int run_app_params(struct it2_app *app, const char *path, int save, const char *who);
 
+/* run_app_params' load, silent: the firmware's result alone. */
+int run_app_load(struct it2_app *app, const char *path);
+
 /* What the loop made of its input, with the binding's own counters
  * (host: NULL/0 for none), on one line "it2nav: counters: name=value ..."
  * (docs/design.md, "Bad input"). A clean run moves only the frame and
