@@ -370,6 +370,8 @@ def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
         assert p.returncode == 0, p.stderr
         r = json.load(open(os.path.join(b, "result.json")))
         assert r["episodes"] == [] and r["eval"] == trained["eval"]
+        ctl = r["config"]["controller"]
+        assert (ctl["learn"], ctl["explore"]) == (0, 0), "a greedy-only run says it did not learn"
         with open(params, "rb") as f:
             assert r["params_sha256"] == hashlib.sha256(f.read()).hexdigest()
         assert r["config_id"] != trained["config_id"]
