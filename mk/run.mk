@@ -7,12 +7,18 @@ EPISODES ?= 100
 NOISE    ?= 0
 RUN_DIR  ?= $(BUILD)/run
 
+ARGS     ?=
+RUN_BUILD_LOG := $(BUILD)/run-build.log
+
 .PHONY: run
 
 # Installs only what a run needs (not the MCU toolchain the tests use).
-
-run: ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE=)
+# The build's own lines go to a log, shown only when the build fails.
+run: ## train IT2FNN-Q 100 episodes on maps/default.json (MAP= ALGO= SEED= EPISODES= NOISE= ARGS="more options")
 	@tools/deps.sh test
-	@$(MAKE) -s --no-print-directory host lcm-net
-	$(VENV_PY) tools/experiment --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
-	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR) $(RUN_LCM)
+	@mkdir -p $(BUILD); start=$$(date +%s); \
+	if $(MAKE) -s --no-print-directory host lcm-net > $(RUN_BUILD_LOG) 2>&1; then \
+	  echo "build: $(HOST)/it2sim, it2nav, it2inproc ready ($$(( $$(date +%s) - start )) s; log: $(RUN_BUILD_LOG))"; \
+	else cat $(RUN_BUILD_LOG); echo "error: make run: the build failed (log: $(RUN_BUILD_LOG))" >&2; exit 1; fi
+	@$(VENV_PY) tools/experiment --map $(MAP) --algo $(ALGO) --episodes $(EPISODES) \
+	  --seed $(SEED) --noise $(NOISE) --out $(RUN_DIR) $(RUN_LCM) $(ARGS)
