@@ -104,6 +104,15 @@
 #define KM_WITH_ITERATIVE 1
 #endif
 
+/* 1: km_interval's EIASC takes the network's specialised walks, and
+ * every copy of the walks finishes its result inline: the host's speed
+ * on few rules. 0: km_interval's EIASC runs the one generic copy of the
+ * walks, and the copies share one finish: the MCU images are built so
+ * (mk/mcu.mk), their flash being full. The same bits either way. */
+#ifndef IT2_KM_SPECIALISED
+#define IT2_KM_SPECIALISED 1
+#endif
+
 /* The robot's geometry, beams and control period are hal.h's (HAL_*),
  * shared with the simulator and the tools; the sensor range D comes with
  * every frame. The controller's own constants: */

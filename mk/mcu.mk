@@ -37,6 +37,9 @@ MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000
 # selection (its parameter copy is past the RAM budget).
 MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
               -DIT2_WITH_HELP_TEXT=0
+# The generic type reduction (IT2_KM_SPECIALISED, it2_config.h): the
+# host's specialised copies do not fit the flash.
+MCU_DEFS    += -DIT2_KM_SPECIALISED=0
 MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR)
 MCU_CFLAGS  := $(FW_STD) $(BOARD_CPU) $(MCU_DEFS) $(MCU_INC) \
                -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su

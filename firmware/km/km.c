@@ -39,7 +39,13 @@
 #if defined(__GNUC__)
 #define KM_HOT static inline __attribute__((always_inline))
 #define KM_COLD static __attribute__((noinline))
+/* KM_SHARED: inlined into each copy of the walks, or (IT2_KM_SPECIALISED
+ * 0) one copy for all, for the images' flash. */
+#if IT2_KM_SPECIALISED
+#define KM_SHARED KM_HOT
+#else
 #define KM_SHARED static __attribute__((noinline))
+#endif
 #else
 #define KM_HOT static inline
 #define KM_COLD static
@@ -497,8 +503,8 @@ KM_COLD int km_end_any(enum km_algo algo, const float *c, const float *lo,
     return err;
 }
 
-/* The ends into *out, shifted back by ref. Out of line, one copy for
- * the hot and the generic reduction (the images' flash; a call per
+/* The ends into *out, shifted back by ref. KM_SHARED: one copy for
+ * the hot and the generic reduction in the images (a call per
  * reduction). */
 KM_SHARED int km_finish(float yl, float yr, size_t l, size_t r, float ref,
                         struct km_result *out)
@@ -652,8 +658,9 @@ KM_COLD void km_dots_row(const float *c, float ref, const float *lo, size_t n,
 /* Any algorithm, ref = km_ref (0 for none): the whole-box sums and
  * the walks of c - ref, the result shifted back. One out-of-line copy,
  * generic in everything: clustered consequents, EIASC on a box with
- * every lo zero, and km_interval's EIASC (the flash of the images, which
- * have one such call per learning step, on the training path). With ref
+ * every lo zero, and with IT2_KM_SPECIALISED 0 km_interval's EIASC (the
+ * flash of the images, which have one such call per learning step, on
+ * the training path). With ref
  * 0 it gives the hot path's bits: c - 0 is c, and b > 0 is tested where
  * the hot copy knows it. EIASC takes its firing sums from f
  * (km_firing_sums' bits, whichever entry point). */
@@ -676,17 +683,13 @@ KM_COLD int km_shifted(enum km_algo algo, const float *c, const float *lo,
     return km_reduce(algo, c, lo, hi, order, n, &t, ref, 0, out);
 }
 
-/* KM and EKM (and an unknown algo: INVAL), which take no firing sums. */
-static int km_iterative(enum km_algo algo, const float *c, const float *lo,
-                        const float *hi, const km_idx_t *order, size_t n,
-                        struct km_result *out)
+/* KM and EKM past the argument checks: the sums, then the walks. */
+KM_HOT int km_iterative_on(enum km_algo algo, const float *c, const float *lo,
+                           const float *hi, const km_idx_t *order, size_t n,
+                           struct km_result *out)
 {
     struct km_sums t;
 
-    if (!KM_WITH_ITERATIVE || algo == KM_ALGO_EIASC ||
-        km_args_bad(algo, c, lo, hi, order, n, out)) {
-        return IT2_E_INVAL;
-    }
     if (km_ref(c, order, n) != 0.0f) {
         /* KM and EKM form all their sums; the firing's go unread. */
         struct km_firing unread = { 0.0f, 0.0f };
@@ -696,9 +699,29 @@ static int km_iterative(enum km_algo algo, const float *c, const float *lo,
     return km_reduce(algo, c, lo, hi, order, n, &t, 0.0f, 1, out);
 }
 
-/* EIASC: km_firing_sums, then km_shifted (with ref 0 unless clustered):
- * the same bits as km_interval_fired, and no copy of the walks of its
- * own (the images' flash). */
+/* KM and EKM (and an unknown algo: INVAL), which take no firing sums.
+ * IT2_KM_SPECIALISED: a copy of the walks for each, its algo a constant,
+ * so that the tests of algo fold away (and EKM forms no KM start). */
+static int km_iterative(enum km_algo algo, const float *c, const float *lo,
+                        const float *hi, const km_idx_t *order, size_t n,
+                        struct km_result *out)
+{
+    if (!KM_WITH_ITERATIVE || algo == KM_ALGO_EIASC ||
+        km_args_bad(algo, c, lo, hi, order, n, out)) {
+        return IT2_E_INVAL;
+    }
+    if (IT2_KM_SPECIALISED && algo == KM_ALGO_KM) {
+        return km_iterative_on(KM_ALGO_KM, c, lo, hi, order, n, out);
+    }
+    if (IT2_KM_SPECIALISED) {
+        return km_iterative_on(KM_ALGO_EKM, c, lo, hi, order, n, out);
+    }
+    return km_iterative_on(algo, c, lo, hi, order, n, out);
+}
+
+/* EIASC: km_firing_sums, then km_interval_fired, its specialised walks;
+ * or (IT2_KM_SPECIALISED 0) km_shifted with ref 0 unless clustered: the
+ * same bits, and no copy of the walks of its own (the images' flash). */
 int km_interval(enum km_algo algo, const float *c, const float *lo,
                 const float *hi, const km_idx_t *order, size_t n,
                 struct km_result *out)
@@ -712,6 +735,9 @@ int km_interval(enum km_algo algo, const float *c, const float *lo,
         return IT2_E_INVAL;
     }
     km_firing_sums(lo, hi, n, &f);
+    if (IT2_KM_SPECIALISED) {
+        return km_interval_fired(algo, c, lo, hi, order, n, &f, out);
+    }
     return km_shifted(algo, c, lo, hi, order, n, &f, out);
 }
 
