@@ -248,10 +248,12 @@ ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 
 # Resets as the board has them (a power cut in a save, a hang the watchdog
 # resets), one QEMU run across three starts: the flash driver wrapped to
-# cut the power (tests/mcu/reset_test.c). -icount: the watchdog counts
+# cut the power, the UART driver to keep what the watchdog's NMI sends
+# before its reset (tests/mcu/reset_test.c). -icount: the watchdog counts
 # instructions, not the time a loaded host leaves QEMU unscheduled.
 RESET_TEST_OBJS := $(MCU)/obj/tests/mcu/reset_test.o $(MCU)/obj/tests/mcu/mcu_harness.o
-$(eval $(call mcu_test_image,reset_test,$(RESET_TEST_OBJS),-Xlinker --wrap=board_flash_program,-icount shift=0))
+RESET_TEST_WRAP := -Xlinker --wrap=board_flash_program -Xlinker --wrap=board_uart_putc
+$(eval $(call mcu_test_image,reset_test,$(RESET_TEST_OBJS),$(RESET_TEST_WRAP),-icount shift=0))
 
 TESTS_MCU += $(MCU_TESTS)/reset_test
 endif

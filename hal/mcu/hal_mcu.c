@@ -32,6 +32,13 @@ static int32_t last_seq;                      /* seq of the last frame delivered
 static uint8_t cached_cmd[MCU_COMMAND_BYTES]; /* encoded answer to last_seq */
 static uint8_t cached_valid;
 static uint64_t frame_ticks;                  /* when the last frame was delivered */
+/* The stop command as it goes on the line, encoded once by hal_init:
+ * the same bytes every time, so sending them builds nothing on the
+ * stack and reads nothing that changes. The watchdog's NMI sends them
+ * (hal_motors_stop) from wherever the core is stuck, on what is left of
+ * the stack. */
+static uint8_t stop_line[4u + MCU_COMMAND_BYTES + 4u]; /* head, payload, CRC */
+static uint8_t stop_n;
 
 /* The upload since hal_init: begun (a piece at off 0 came), the blob's
  * size, the bytes taken, the CRC of those before its trailer, the
@@ -48,8 +55,31 @@ static uint64_t ms_to_ticks(uint32_t ms)
     return (uint64_t)ms * (board_clock_hz() / 1000u);
 }
 
+/* mcu_tx_frame's bytes of one COMMAND: exactly sizeof stop_line. */
+static void stop_put(uint8_t byte)
+{
+    stop_line[stop_n++] = byte;
+}
+
+/* A command that answers no frame (seq -1): the bridge forwards it so
+ * viewers and logs see the robot told to stand still. Out of line: its
+ * frame is gone before the first control step. */
+static __attribute__((noinline)) void stop_encode(void)
+{
+    struct hal_command stop;
+    uint8_t buf[MCU_COMMAND_BYTES];
+
+    memset(&stop, 0, sizeof stop);
+    stop.seq = -1;
+    stop.action = -1;
+    mcu_command_encode(&stop, buf);
+    stop_n = 0u;
+    mcu_tx_frame(stop_put, MCU_MSG_COMMAND, buf, sizeof buf);
+}
+
 int hal_init(void)
 {
+    stop_encode();
     board_init();
     mcu_params_init();
     mcu_rx_init(&rx);
@@ -158,17 +188,13 @@ int hal_command_write(const struct hal_command *cmd)
     return IT2_OK;
 }
 
-/* A command that answers no frame (seq -1): the bridge forwards it so
- * viewers and logs see the robot told to stand still. */
-void hal_motors_stop(void)
+/* The stop encoded by hal_init (nothing before it). One copy, for the
+ * images' flash. */
+__attribute__((noinline)) void hal_motors_stop(void)
 {
-    struct hal_command stop;
-    uint8_t buf[MCU_COMMAND_BYTES];
-
-    memset(&stop, 0, sizeof stop);
-    stop.seq = -1;
-    stop.action = -1;
-    send_command(&stop, buf);
+    for (size_t i = 0; i < stop_n; i++) {
+        board_uart_putc(stop_line[i]);
+    }
 }
 
 int hal_params_store(const void *blob, size_t n)

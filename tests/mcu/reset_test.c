@@ -8,8 +8,11 @@
  *   2. after that reset: copy A loads, learning resumes from it and is
  *      saved (copy C); the watchdog is armed and a control step hangs
  *      (the network's learning step is an endless loop);
- *   3. after the watchdog's reset: the board says so, copy C loads, and
- *      learning goes on with the watchdog kicked.
+ *   3. after the watchdog's reset: the board says so, its NMI stopped
+ *      the motors before the reset (what went on the UART while the
+ *      watchdog was armed, kept across the reset by a tap on the driver,
+ *      --wrap=board_uart_putc: one COMMAND of zero speeds, seq -1), copy
+ *      C loads, and learning goes on with the watchdog kicked.
  * Run with -icount shift=0 (mk/mcu.mk), so the watchdog's clock counts
  * instructions and a loaded host cannot expire it.
  * Why this and not a QEMU exit and rerun: QEMU keeps RAM and the code
@@ -27,16 +30,20 @@
 #include "hal.h"
 #include "it2_err.h"
 #include "mcu_harness.h"
+#include "mcu_proto.h"
 #include "net/it2fnn.h"
 
 int main(void);
 int __real_board_flash_program(unsigned s, size_t w, const uint32_t *words, size_t n);
 int __wrap_board_flash_program(unsigned s, size_t w, const uint32_t *words, size_t n);
+void __real_board_uart_putc(uint8_t byte);
+void __wrap_board_uart_putc(uint8_t byte);
 
-#define RESET_TESTS 8u
+#define RESET_TESTS 9u
 #define RESET_MAGIC 0x54455352u /* "RSET" */
 #define RESET_CUT_BYTES 1000u   /* into the programming: in the payload */
 #define RESET_WDOG_MS 20u  /* a control step is 0.1 ms, a save 1 ms */
+#define RESET_TAP_BYTES 128u /* room for two stop commands */
 #define SCB_AIRCR (*(volatile uint32_t *)0xE000ED0Cu)
 #define SCB_AIRCR_SYSRESETREQ 0x05FA0004u
 
@@ -47,6 +54,9 @@ struct reset_state {
     struct harness_saved h;
     uint8_t a[sizeof(struct it2fnn_params)]; /* copy A, saved whole */
     uint8_t c[sizeof(struct it2fnn_params)]; /* copy C, saved after the cut */
+    uint32_t tap_on; /* 1 from the watchdog's arming to the reset */
+    uint32_t tap_n;  /* bytes sent on the UART meanwhile */
+    uint8_t tap[RESET_TAP_BYTES]; /* the first of them */
 };
 static BOARD_NOINIT struct reset_state st;
 
@@ -61,6 +71,18 @@ static __attribute__((noreturn)) void reset_core(void)
     __asm__ volatile("dsb" ::: "memory");
     for (;;) {
     }
+}
+
+/* The UART driver, its bytes kept while the tap is on. */
+void __wrap_board_uart_putc(uint8_t byte)
+{
+    if (st.tap_on) {
+        if (st.tap_n < RESET_TAP_BYTES) {
+            st.tap[st.tap_n] = byte;
+        }
+        st.tap_n++;
+    }
+    __real_board_uart_putc(byte);
 }
 
 /* The flash driver with a power cut: the word at the cut gets its first
@@ -209,6 +231,8 @@ static void after_the_cut(void)
 
     harness_line("reset_test: watchdog armed (20 ms), then a control step hangs");
     harness_save(&st.h);
+    st.tap_n = 0u;
+    st.tap_on = 1u;
     board_watchdog_start(RESET_WDOG_MS);
     learn(3);
     app.agent.model.update = hang_update;
@@ -224,9 +248,33 @@ static void after_the_watchdog(void)
           BOARD_RESET_WATCHDOG);
     harness_finish("a_hang_in_a_control_step_is_reset_by_the_watchdog");
 
+    /* Nothing but the NMI sends on the UART in that start: learn() calls
+     * the control step directly, the harness writes by semihosting. */
+    harness_start("the_watchdog_stopped_the_motors_before_its_reset");
+    struct mcu_rx rx;
+    struct hal_command cmd;
+    int frames = 0, other = 0, err = IT2_E_NODATA;
+    mcu_rx_init(&rx);
+    for (uint32_t i = 0; i < st.tap_n && i < RESET_TAP_BYTES; i++) {
+        int r = mcu_rx_push(&rx, st.tap[i]);
+        if (r == 1 && rx.type == MCU_MSG_COMMAND) {
+            frames++;
+            err = mcu_command_decode(rx.buf, rx.len, &cmd);
+        } else if (r != 0) {
+            other++;
+        }
+    }
+    HARNESS_CHECK(st.tap_n == 4u + MCU_COMMAND_BYTES + 4u, st.tap_n, 4u + MCU_COMMAND_BYTES + 4u);
+    HARNESS_CHECK(frames == 1 && other == 0, frames, other);
+    HARNESS_CHECK(err == IT2_OK, err, 0);
+    HARNESS_CHECK(err != IT2_OK || cmd.seq == -1, cmd.seq, -1);
+    HARNESS_CHECK(err != IT2_OK || (cmd.left_mps == 0.0f && cmd.right_mps == 0.0f), 0, 0);
+    HARNESS_CHECK(err != IT2_OK || cmd.action == -1, cmd.action, -1);
+    harness_finish("the_watchdog_stopped_the_motors_before_its_reset");
+
     harness_start("after_the_watchdog_reset_the_last_good_copy_loads");
     setup();
-    int err = load();
+    err = load();
     HARNESS_CHECK(err == IT2_OK, err, 0);
     HARNESS_CHECK(holds(st.c), 0, 0);
     harness_finish("after_the_watchdog_reset_the_last_good_copy_loads");
@@ -253,6 +301,7 @@ static void after_the_watchdog(void)
 
 int main(void)
 {
+    st.tap_on = 0u; /* a start of the board: the tap of the last one is read */
     hal_init();
     if (st.magic != RESET_MAGIC) {
         memset(&st, 0, sizeof st);

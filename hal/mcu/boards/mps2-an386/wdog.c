@@ -13,6 +13,7 @@
  * loss it would hold anything, and matches by a 2^-32 chance), and the
  * NMI marks the reset to come as the watchdog's. */
 #include "board.h"
+#include "hal.h"
 #include "mps2.h"
 
 void NMI_Handler(void);
@@ -61,15 +62,24 @@ void board_watchdog_kick(void)
 }
 
 /* The first expiry: the core is stuck somewhere that does not kick. Mark
- * why, and wait for the reset one period later (it stops the motors, as
- * the image's first act after it is a stop command). Any other NMI is a
- * fault. */
+ * why, stop the motors, and wait for the reset one period later. Any
+ * other NMI is a fault.
+ * The stop is hal_motors_stop's COMMAND of zero speeds (seq -1) on the
+ * bridge's line: bytes the binding encoded at hal_init, sent as they are
+ * (a few words of stack), so it reads nothing the stuck code may be
+ * halfway through changing, and the stuck code never resumes to send
+ * another command after it. No frame of that code can be
+ * half sent here: a frame takes milliseconds of its putc and nothing
+ * else, so only a putc whose transmitter never empties stays in one for a
+ * period, and then this stop cannot leave either (the reset still
+ * comes). The cause is marked first, so a stop that hangs so keeps it. */
 void NMI_Handler(void)
 {
     if (!(WDOG_RIS & 1u)) {
         mps2_fault();
     }
     mps2_boot[1] = MPS2_BY_WATCHDOG;
+    hal_motors_stop();
     for (;;) {
     }
 }
