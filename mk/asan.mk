@@ -49,3 +49,78 @@ asan-tests:
 	@[ -n "$(strip $(SAN_FLAGS))" ] || { echo "error: asan-tests: run 'make test-asan'" >&2; exit 2; }
 	@$(MAKE) --no-print-directory test-build-unit test-build-sil
 	@$(ASAN_ENV) $(RUN_TESTS) $(TESTS_UNIT) $(filter-out $(ASAN_SKIP),$(TESTS_SIL))
+
+# ---- the MCU's C sources under UBSan, trapping (in the unit tier) ----
+#
+# What the MCU images compile (firmware/ with their configuration,
+# MCU_DEFS; hal/mcu's board-independent sources; the netduinoplus2 drivers
+# over their fake registers), built for the host with UBSan in trap mode
+# into build/host/ubsan-mcu/ and run under the host tests that exercise
+# them: the unit suites that hold under that configuration, the host test
+# of hal/mcu (protocol, parameter slots, lockstep) and the register test
+# of the netduinoplus2 drivers. Trap mode needs no runtime library: any
+# undefined behaviour (a signed overflow, a misaligned or out-of-bounds
+# access, a shift past the width, a float converted out of an integer's
+# range) executes a trap instruction, and the test dies of SIGILL. gcc 12
+# spells clang's -fsanitize-trap=undefined -fsanitize-undefined-trap-on-error
+# (clang takes that spelling too).
+UBMCU       := $(HOST)/ubsan-mcu
+UBMCU_FLAGS := -fsanitize=undefined,float-cast-overflow -fsanitize-undefined-trap-on-error
+UBMCU_DEFS  = $(MCU_DEFS)
+# Not the suites of what the images leave out: the baselines (test_blob's
+# FNN-Q parameters, test_options' every network) and policy selection.
+UBMCU_UNIT  := $(filter-out test_blob test_options test_select,$(basename $(notdir $(UNIT_SRCS))))
+UBMCU_FW_OBJS = $(FW_SRCS:%.c=$(UBMCU)/obj/%.o)
+UBMCU_FW_LIB  := $(UBMCU)/libit2fw.a
+UBMCU_FAKE_LIB := $(UBMCU)/libhalfake.a
+UBMCU_SUPPORT_OBJS = $(SUPPORT_SRCS:%.c=$(UBMCU)/obj/%.o)
+UBMCU_HAL_OBJS = $(MCU_HOST_SRCS:%.c=$(UBMCU)/obj/%.o)
+UBMCU_ND2_OBJS = $(ND2_HOST_SRCS:%.c=$(UBMCU)/nd2/%.o)
+
+$(UBMCU)/obj/firmware/%.o: firmware/%.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU)/obj/hal/fake/%.o: hal/fake/%.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU)/obj/hal/mcu/%.o: hal/mcu/%.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU)/nd2/%.o: %.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(MCU_HOST_CFLAGS) $(ND2_HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU)/obj/tests/%.o: tests/%.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU)/nd2/test_nd2_regs.o: tests/mcu/test_nd2_regs.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu $(ND2_HOST_CFLAGS) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU_FW_LIB): $(UBMCU_FW_OBJS)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(UBMCU_FAKE_LIB): $(FAKE_SRCS:%.c=$(UBMCU)/obj/%.o)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(UBMCU)/bin/%_mcu_ubsan: $(UBMCU)/obj/tests/unit/%.o $(UBMCU_SUPPORT_OBJS) $(UBMCU_FAKE_LIB) $(UBMCU_FW_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(UBMCU_FLAGS) $^ $(UBMCU_FAKE_LIB) -o $@ -lcmocka -lm
+
+$(UBMCU)/bin/test_mcu_hal_mcu_ubsan: $(UBMCU)/obj/tests/mcu/test_mcu_hal.o $(UBMCU_HAL_OBJS) $(UBMCU_FW_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(UBMCU_FLAGS) $^ -o $@ -lcmocka -lm
+
+$(UBMCU)/bin/test_nd2_regs_mcu_ubsan: $(UBMCU)/nd2/test_nd2_regs.o $(UBMCU_ND2_OBJS)
+	@mkdir -p $(@D)
+	$(CC) $(UBMCU_FLAGS) $^ -o $@ -lcmocka
+
+# Named <suite>_mcu_ubsan: their logs beside the plain suites'.
+UBMCU_TESTS := $(UBMCU_UNIT:%=$(UBMCU)/bin/%_mcu_ubsan) $(UBMCU)/bin/test_mcu_hal_mcu_ubsan \
+	$(UBMCU)/bin/test_nd2_regs_mcu_ubsan
+
+TESTS_UNIT += $(UBMCU_TESTS)

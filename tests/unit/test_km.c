@@ -518,6 +518,9 @@ static void clustered_consequents_keep_the_width_within_the_bound(void **state)
         for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
             size_t n = sizes[si];
             int cases = n > 128 ? 4 : n > 12 ? 20 : 100;
+            if (n > KM_MAX_RULES) {
+                continue; /* a build for fewer rules (the MCU's) */
+            }
             for (int t = 0; t < cases; t++) {
                 double yl, yr, w, el, er, cmin = INFINITY, cmax = -INFINITY;
                 struct km_result r;
