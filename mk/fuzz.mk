@@ -41,7 +41,8 @@ FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all \
 FUZZ_COV     := $(FUZZ_SAN) -fsanitize=fuzzer-no-link
 FUZZ_LINK    := $(FUZZ_SAN) -fsanitize=fuzzer
 FUZZ_FW_CFLAGS := $(FW_STD) $(FW_INC) $(FUZZ_COV)
-FUZZ_CFLAGS  := $(FUZZ_FW_CFLAGS) $(WARN_FLAGS) -Itests/fuzz -Itests/unit -Ihal/mcu
+FUZZ_UART    := $(FUZZ_DIR)/gen/uart
+FUZZ_CFLAGS  := $(FUZZ_FW_CFLAGS) $(WARN_FLAGS) -Itests/fuzz -Itests/unit -Ihal/mcu -I$(FUZZ_UART)
 FUZZ_CXXFLAGS := -std=c++17 -O2 -g $(FP_FLAGS) $(WARN_FLAGS) -Itests/fuzz $(FUZZ_COV)
 
 FUZZ_FW_OBJS := $(FW_SRCS:%.c=$(FUZZ_DIR)/obj/%.o)
@@ -78,9 +79,16 @@ $(FUZZ_DIR)/obj/firmware/%.o: firmware/%.c
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_FW_CFLAGS) -MMD -MP -c $< -o $@
 
-$(FUZZ_DIR)/obj/hal/mcu/%.o: hal/mcu/%.c
+$(FUZZ_DIR)/obj/hal/mcu/%.o: hal/mcu/%.c | $(FUZZ_UART)/mcu_uart.h
 	@mkdir -p $(@D)
-	$(FUZZ_CC) $(FUZZ_FW_CFLAGS) -Ihal/mcu -MMD -MP -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_FW_CFLAGS) -Ihal/mcu -I$(FUZZ_UART) -MMD -MP -c $< -o $@
+
+# The UART codec generated from hal/mcu/proto/uart.msg (uart_gen_rule, mk/mcu.mk).
+$(eval $(call uart_gen_rule,$(FUZZ_UART)))
+
+$(FUZZ_DIR)/obj/gen/uart/%.o: $(FUZZ_UART)/%.c
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(FUZZ_FW_CFLAGS) -MMD -MP -c $< -o $@
 
 $(FUZZ_DIR)/obj/hal/fake/%.o: hal/fake/%.c
 	@mkdir -p $(@D)
@@ -90,7 +98,7 @@ $(FUZZ_DIR)/obj/tests/unit/%.o: tests/unit/%.c
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -Itests/unit/support -Wno-unused-parameter -MMD -MP -c $< -o $@
 
-$(FUZZ_DIR)/obj/tests/fuzz/%.o: tests/fuzz/%.c
+$(FUZZ_DIR)/obj/tests/fuzz/%.o: tests/fuzz/%.c | $(FUZZ_UART)/mcu_uart.h
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -MMD -MP -c $< -o $@
 
@@ -109,7 +117,8 @@ $(FUZZ_DIR)/fuzz_blob: $(FUZZ_DIR)/obj/tests/fuzz/blob/fuzz_blob.o $(FUZZ_FW_LIB
 
 # hal/fake for what the options' objects pull in of the firmware.
 $(FUZZ_DIR)/fuzz_mcu_proto: $(FUZZ_DIR)/obj/tests/fuzz/mcu_proto/fuzz_mcu_proto.o \
-    $(FUZZ_DIR)/obj/hal/mcu/mcu_proto.o $(FUZZ_DIR)/obj/hal/fake/hal_fake.o $(FUZZ_FW_LIB)
+    $(FUZZ_DIR)/obj/hal/mcu/mcu_proto.o $(FUZZ_DIR)/obj/gen/uart/mcu_uart.o \
+    $(FUZZ_DIR)/obj/hal/fake/hal_fake.o $(FUZZ_FW_LIB)
 	$(FUZZ_CC) $(FUZZ_LINK) $^ -o $@ -lm
 
 # LCM: the generated C (exempt from warnings, -fno-strict-aliasing as in

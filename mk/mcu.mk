@@ -37,7 +37,20 @@ MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000
 # selection (its parameter copy is past the RAM budget).
 MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
               -DIT2_WITH_HELP_TEXT=0
-MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR)
+# The UART messages' C structs and codecs, generated from their one
+# definition (hal/mcu/proto/uart.msg) into each target's gen/uart/:
+# $(call uart_gen_rule,DIR) makes DIR/mcu_uart.{h,c}.
+UART_SCHEMA := hal/mcu/proto/uart.msg
+UART_GEN_DEPS := $(UART_SCHEMA) scripts/uartgen.py tools/it2lab/mcu/uart.py hal/include/hal.h
+define uart_gen_rule
+$(1)/mcu_uart.h $(1)/mcu_uart.c &: $(UART_GEN_DEPS)
+	PYTHONPATH=tools $(or $(PYTHON),python3) scripts/uartgen.py --schema $(UART_SCHEMA) --out $(1)
+endef
+MCU_UART    := $(MCU)/gen/uart
+MCU_UART_H  := $(MCU_UART)/mcu_uart.h
+$(eval $(call uart_gen_rule,$(MCU_UART)))
+
+MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR) -I$(MCU_UART)
 MCU_CFLAGS  := $(FW_STD) $(BOARD_CPU) $(MCU_DEFS) $(MCU_INC) \
                -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
 MCU_LDFLAGS := $(BOARD_CPU) $(BOARD_LDFLAGS) -T$(BOARD_LD) -nostartfiles --specs=nano.specs \
@@ -47,7 +60,7 @@ MCU_LDLIBS  := -lc -lgcc
 MCU_FW_OBJS   := $(FW_SRCS:%.c=$(MCU)/obj/%.o)
 MCU_FW_LIB    := $(MCU)/libit2fw.a
 MCU_HAL_SRCS  := $(filter-out hal/mcu/main.c,$(sort $(wildcard hal/mcu/*.c)))
-MCU_HAL_OBJS  := $(MCU_HAL_SRCS:%.c=$(MCU)/obj/%.o)
+MCU_HAL_OBJS  := $(MCU_HAL_SRCS:%.c=$(MCU)/obj/%.o) $(MCU)/obj/gen/uart/mcu_uart.o
 MCU_BOARD_OBJS := $(patsubst %,$(MCU)/obj/%.o,$(basename $(BOARD_SRCS)))
 MCU_BASE_OBJS := $(MCU_BOARD_OBJS) $(MCU_HAL_OBJS)
 MCU_MAIN_OBJ  := $(MCU)/obj/hal/mcu/main.o
@@ -77,7 +90,11 @@ $(MCU)/obj/firmware/%.o: firmware/%.c | mcu-deps
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
-$(MCU)/obj/hal/mcu/%.o: hal/mcu/%.c | mcu-deps
+$(MCU)/obj/hal/mcu/%.o: hal/mcu/%.c | mcu-deps $(MCU_UART_H)
+	@mkdir -p $(@D)
+	$(MCU_CC) $(MCU_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(MCU)/obj/gen/uart/%.o: $(MCU_UART)/%.c | mcu-deps
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
@@ -140,18 +157,25 @@ $(MCU)/budget.ok: $(MCU_ELF) tools/mcu-size
 # ---- host-side tests of hal/mcu (protocol, parameter slots, lockstep) ----
 
 MCU_HOST       := $(HOST)/mcu
-MCU_HOST_CFLAGS := $(HOST_CFLAGS) -Ihal/mcu -Itests/mcu
+MCU_HOST_UART  := $(HOST)/gen/uart
+MCU_HOST_UART_H := $(MCU_HOST_UART)/mcu_uart.h
+$(eval $(call uart_gen_rule,$(MCU_HOST_UART)))
+MCU_HOST_CFLAGS := $(HOST_CFLAGS) -Ihal/mcu -Itests/mcu -I$(MCU_HOST_UART)
 MCU_HOST_SRCS  := hal/mcu/mcu_proto.c hal/mcu/mcu_params.c hal/mcu/hal_mcu.c \
                   hal/mcu/mcu_app.c tests/mcu/mcu_fake_board.c
-MCU_HOST_OBJS  := $(MCU_HOST_SRCS:%.c=$(MCU_HOST)/obj/%.o)
+MCU_HOST_OBJS  := $(MCU_HOST_SRCS:%.c=$(MCU_HOST)/obj/%.o) $(MCU_HOST)/obj/gen/uart/mcu_uart.o
 
-$(MCU_HOST)/obj/hal/mcu/%.o: hal/mcu/%.c
+$(MCU_HOST)/obj/hal/mcu/%.o: hal/mcu/%.c | $(MCU_HOST_UART_H)
 	@mkdir -p $(@D)
 	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
-$(MCU_HOST)/obj/tests/mcu/%.o: tests/mcu/%.c
+$(MCU_HOST)/obj/gen/uart/%.o: $(MCU_HOST_UART)/%.c
 	@mkdir -p $(@D)
-	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu -MMD -MP -c $< -o $@
+	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(MCU_HOST)/obj/tests/mcu/%.o: tests/mcu/%.c | $(MCU_HOST_UART_H)
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu -I$(MCU_HOST_UART) -MMD -MP -c $< -o $@
 
 $(MCU_HOST)/test_mcu_hal: $(MCU_HOST)/obj/tests/mcu/test_mcu_hal.o $(MCU_HOST_OBJS) $(FW_LIB)
 	$(CC) $^ -o $@ -lcmocka
@@ -201,7 +225,7 @@ $(GOLDEN_DATA): $(MCU_HOST)/golden_gen
 	@mkdir -p $(@D)
 	$(MCU_HOST)/golden_gen $@
 
-$(MCU)/obj/tests/mcu/%.o: tests/mcu/%.c | mcu-deps
+$(MCU)/obj/tests/mcu/%.o: tests/mcu/%.c | mcu-deps $(MCU_UART_H)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_TEST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 

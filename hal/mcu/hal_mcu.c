@@ -201,29 +201,21 @@ int hal_params_read(unsigned copy, size_t off, void *piece, size_t n, size_t *to
 
 void hal_log(const char *msg, int32_t value)
 {
-    uint8_t p[MCU_PROTO_MAX_PAYLOAD];
-    size_t n = 4;
+    const struct mcu_log_head head = { value };
+    uint8_t p[MCU_LOG_BYTES + MCU_LOG_TEXT_MAX];
+    size_t n = mcu_log_head_encode(&head, p);
 
-    mcu_put32(p, (uint32_t)value);
-    while (msg[n - 4] != '\0' && n < sizeof p) {
-        p[n] = (uint8_t)msg[n - 4];
-        n++;
+    for (size_t i = 0; msg[i] != '\0' && n < sizeof p; i++) {
+        p[n++] = (uint8_t)msg[i];
     }
     mcu_tx_frame(board_uart_putc, MCU_MSG_LOG, p, n);
 }
 
-/* HELLO, PARAMS_ACK and READY: two words each. */
-static void send_pair(uint8_t type, uint32_t a, uint32_t b)
-{
-    uint8_t p[MCU_PAIR_BYTES];
-    mcu_put32(p, a);
-    mcu_put32(p + 4, b);
-    mcu_tx_frame(board_uart_putc, type, p, sizeof p);
-}
-
 void hal_mcu_ready(int32_t result, int32_t params)
 {
-    send_pair(MCU_MSG_READY, (uint32_t)result, (uint32_t)params);
+    const struct mcu_ready m = { result, params };
+    uint8_t p[MCU_READY_BYTES];
+    mcu_tx_frame(board_uart_putc, MCU_MSG_READY, p, mcu_ready_encode(&m, p));
 }
 
 /* A piece at the offset expected: its bytes before the trailer go into
@@ -270,7 +262,9 @@ static void take_params(void)
     if (up.begun && up.err == IT2_OK && pc.off == up.off && pc.total == up.total) {
         up.err = upload_piece(&pc);
     }
-    send_pair(MCU_MSG_PARAMS_ACK, (uint32_t)up.err, up.off);
+    const struct mcu_params_ack ack = { up.err, up.off };
+    uint8_t p[MCU_PARAMS_ACK_BYTES];
+    mcu_tx_frame(board_uart_putc, MCU_MSG_PARAMS_ACK, p, mcu_params_ack_encode(&ack, p));
 }
 
 /* The CONFIG in rx, checked: IT2_OK, IT2_E_INVAL (a field out of its
@@ -289,10 +283,12 @@ int hal_mcu_config_read(struct mcu_config *cfg, uint32_t timeout_ms)
     uint64_t end = timeout_ms ? board_clock_ticks() + ms_to_ticks(timeout_ms)
                               : UINT64_MAX;
     for (;;) {
+        static const struct mcu_hello hello = { MCU_PROTO_VERSION, MCU_PROTO_RX_MAX };
         uint64_t next = board_clock_ticks() + ms_to_ticks(HELLO_PERIOD_MS);
+        uint8_t p[MCU_HELLO_BYTES];
         int r;
 
-        send_pair(MCU_MSG_HELLO, MCU_PROTO_VERSION, MCU_PROTO_RX_MAX);
+        mcu_tx_frame(board_uart_putc, MCU_MSG_HELLO, p, mcu_hello_encode(&hello, p));
         while ((r = rx_wait(next < end ? next : end)) != IT2_E_TIMEOUT) {
             if (r == 1 && rx.type == MCU_MSG_CONFIG) {
                 r = take_config(cfg);
@@ -323,18 +319,8 @@ void hal_mcu_stats(struct mcu_bye *bye)
     bye->clock_hz = board_clock_hz();
 }
 
-void hal_mcu_bye(int32_t result, const struct mcu_bye *bye)
+void hal_mcu_bye(const struct mcu_bye *bye)
 {
-    const uint32_t w[MCU_BYE_WORDS] = {
-        bye->frames, bye->repeats, bye->stale, bye->corrupt, bye->ignored,
-        bye->stack_bytes, bye->updates, bye->refused, bye->step_ticks_max,
-        bye->clock_hz, (uint32_t)bye->params,
-    };
-    uint8_t p[4 + 4 * MCU_BYE_WORDS];
-
-    mcu_put32(p, (uint32_t)result);
-    for (size_t i = 0; i < MCU_BYE_WORDS; i++) {
-        mcu_put32(p + 4 + 4 * i, w[i]);
-    }
-    mcu_tx_frame(board_uart_putc, MCU_MSG_BYE, p, sizeof p);
+    uint8_t p[MCU_BYE_BYTES];
+    mcu_tx_frame(board_uart_putc, MCU_MSG_BYE, p, mcu_bye_encode(bye, p));
 }

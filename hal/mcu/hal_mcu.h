@@ -27,7 +27,8 @@ void hal_mcu_ready(int32_t result, int32_t params);
  * clock_hz); the other fields are left alone. */
 void hal_mcu_stats(struct mcu_bye *bye);
 
-/* Send the end-of-run report: result (0 or an IT2_E_* code) and *bye. */
-void hal_mcu_bye(int32_t result, const struct mcu_bye *bye);
+/* Send the end-of-run report: *bye, its result (0 or an IT2_E_* code)
+ * and counters. */
+void hal_mcu_bye(const struct mcu_bye *bye);
 
 #endif /* HAL_MCU_H */

@@ -147,8 +147,9 @@ static __attribute__((noinline)) void report(int err, int params)
     bye.params = params;
     bye.updates = app.agent.updates;
     bye.refused = app.agent.refused;
+    bye.result = err;
     hal_mcu_stats(&bye);
-    hal_mcu_bye(err, &bye);
+    hal_mcu_bye(&bye);
 }
 
 int mcu_app_main(void)

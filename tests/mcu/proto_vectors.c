@@ -2,17 +2,17 @@
  * firmware's own code puts them on the wire, for tests/mcu/test_proto.py
  * to check tools/pil-bridge against byte for byte.
  *
- * HELLO, PARAMS_ACK, READY, COMMAND, the stop command and BYE are sent
- * by the binding (hal/mcu/hal_mcu.c) over the fake board's UART; FRAME
- * and PARAMS, which only the bridge sends, are encoded with the codecs
- * (mcu_frame_encode, mcu_params_encode) and mcu_tx_frame into a buffer.
- * One line per message:
+ * HELLO, PARAMS_ACK, READY, COMMAND, the stop command, LOG and BYE are
+ * sent by the binding (hal/mcu/hal_mcu.c) over the fake board's UART;
+ * FRAME, PARAMS and CONFIG, which only the bridge sends, are encoded with
+ * the codecs (mcu_frame_encode, mcu_params_encode, mcu_config_encode) and
+ * mcu_tx_frame into a buffer. One line per message:
  *
  *   NAME HEX field=value ...
  *
- * HEX the whole frame (sync, type, len, payload, CRC); integers in
- * decimal, floats in C99 %a hex (exact), arrays comma-separated. CONFIG
- * is left out: its payload is being changed. */
+ * HEX the whole frame (sync, type, len, payload, CRC); every field of the
+ * message (hal/mcu/proto/uart.msg) by its name: integers in decimal,
+ * floats in C99 %a hex (exact), arrays and bytes comma-separated. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -200,20 +200,52 @@ static int command(void)
 static int bye(void)
 {
     const struct mcu_bye b = {
-        .frames = 882u, .repeats = 3u, .stale = 1u, .corrupt = 6u, .ignored = 2u,
+        .result = -3, .frames = 882u, .repeats = 3u, .stale = 1u, .corrupt = 6u, .ignored = 2u,
         .stack_bytes = 760u, .updates = 879u, .refused = 0u, .step_ticks_max = 123456789u,
         .clock_hz = 25000000u, .params = -5,
     };
-    hal_mcu_bye(-3, &b);
+    hal_mcu_bye(&b);
     if (print_sent("BYE")) {
         return 1;
     }
-    printf(" result=-3 frames=%" PRIu32 " repeats=%" PRIu32 " stale=%" PRIu32
+    printf(" result=%" PRId32 " frames=%" PRIu32 " repeats=%" PRIu32 " stale=%" PRIu32
            " corrupt=%" PRIu32 " ignored=%" PRIu32 " stack_bytes=%" PRIu32
            " updates=%" PRIu32 " refused=%" PRIu32 " step_ticks_max=%" PRIu32
            " clock_hz=%" PRIu32 " params=%" PRId32 "\n",
-           b.frames, b.repeats, b.stale, b.corrupt, b.ignored, b.stack_bytes, b.updates,
+           b.result, b.frames, b.repeats, b.stale, b.corrupt, b.ignored, b.stack_bytes, b.updates,
            b.refused, b.step_ticks_max, b.clock_hz, b.params);
+    return 0;
+}
+
+/* A LOG as the binding sends it, and a CONFIG (the default run, both
+ * flags) as the bridge does. */
+static int log_and_config(void)
+{
+    static const char text[] = "bad sensor frame";
+    struct mcu_config cfg;
+    uint8_t p[MCU_PROTO_RX_MAX];
+    size_t n;
+
+    hal_log(text, IT2_E_INVAL);
+    if (print_sent("LOG")) {
+        return 1;
+    }
+    printf(" value=%d", IT2_E_INVAL);
+    print_bytes("text", (const uint8_t *)text, sizeof text - 1u);
+    printf("\n");
+
+    memset(&cfg, 0, sizeof cfg);
+    cfg.flags = MCU_CFG_LOAD | MCU_CFG_SAVE;
+    it2_run_cfg_default(&cfg.run);
+    n = mcu_config_encode(&cfg, p, sizeof p);
+    buf_n = 0;
+    mcu_tx_frame(buf_putc, MCU_MSG_CONFIG, p, n);
+    if (n == 0 || print_wire("CONFIG", buf, buf_n) != buf_n) {
+        return 1;
+    }
+    printf(" flags=%u", (unsigned)cfg.flags);
+    print_bytes("run", p + MCU_CONFIG_BYTES, n - MCU_CONFIG_BYTES);
+    printf("\n");
     return 0;
 }
 
@@ -262,6 +294,7 @@ int main(void)
 
     bad |= params();
     bad |= command();
+    bad |= log_and_config();
     bad |= bye();
     return bad;
 }

@@ -950,8 +950,8 @@ struct tx_seen {
     int32_t ready[2];    /* the last READY: result, params */
     char log[4][96];
     int32_t log_value[4];
-    int bye;
-    uint32_t bye_words[1 + MCU_BYE_WORDS]; /* result, then the counters */
+    int bye_seen;
+    struct mcu_bye bye;  /* the BYE, decoded */
 };
 
 static void tx_see(struct tx_seen *t)
@@ -961,6 +961,9 @@ static void tx_see(struct tx_seen *t)
     memset(t, 0, sizeof *t);
     for (size_t i = 0; tx_message(i, &type, p, &len) == 0; i++) {
         struct hal_command c;
+        struct mcu_log_head log;
+        struct mcu_params_ack ack;
+        struct mcu_ready ready;
         size_t k = t->n < sizeof t->types ? t->n++ : sizeof t->types - 1;
         t->types[k] = type;
         t->stop[k] = 0;
@@ -969,36 +972,28 @@ static void tx_see(struct tx_seen *t)
         } else if (type == MCU_MSG_COMMAND && mcu_command_decode(p, len, &c) == IT2_OK) {
             c.seq >= 0 ? t->commands++ : t->stops++;
             t->stop[k] = c.seq < 0;
-        } else if (type == MCU_MSG_LOG) {
+        } else if (type == MCU_MSG_LOG && mcu_log_head_decode(p, len, &log) == IT2_OK) {
             if (t->logs < 4) {
-                memcpy(t->log[t->logs], p + 4, len - 4 < 95 ? len - 4 : 95);
-                t->log_value[t->logs] = (int32_t)mcu_get32(p);
+                size_t k = len - MCU_LOG_BYTES;
+                memcpy(t->log[t->logs], p + MCU_LOG_BYTES, k < 95 ? k : 95);
+                t->log_value[t->logs] = log.value;
             }
             t->logs++;
-        } else if (type == MCU_MSG_PARAMS_ACK && len == MCU_PAIR_BYTES) {
+        } else if (type == MCU_MSG_PARAMS_ACK && mcu_params_ack_decode(p, len, &ack) == IT2_OK) {
             if (t->acks < 64) {
-                t->ack[t->acks][0] = (int32_t)mcu_get32(p);
-                t->ack[t->acks][1] = (int32_t)mcu_get32(p + 4);
+                t->ack[t->acks][0] = ack.result;
+                t->ack[t->acks][1] = (int32_t)ack.taken;
             }
             t->acks++;
-        } else if (type == MCU_MSG_READY && len == MCU_PAIR_BYTES) {
+        } else if (type == MCU_MSG_READY && mcu_ready_decode(p, len, &ready) == IT2_OK) {
             t->readies++;
-            t->ready[0] = (int32_t)mcu_get32(p);
-            t->ready[1] = (int32_t)mcu_get32(p + 4);
-        } else if (type == MCU_MSG_BYE) {
-            t->bye = 1;
-            for (size_t w = 0; w <= MCU_BYE_WORDS; w++) {
-                t->bye_words[w] = mcu_get32(p + 4 * w);
-            }
+            t->ready[0] = ready.result;
+            t->ready[1] = ready.params;
+        } else if (type == MCU_MSG_BYE && mcu_bye_decode(p, len, &t->bye) == IT2_OK) {
+            t->bye_seen = 1;
         }
     }
 }
-
-#define BYE_RESULT 0
-#define BYE_FRAMES 1
-#define BYE_CORRUPT 4
-#define BYE_UPDATES 7
-#define BYE_PARAMS 11
 
 static int setup_image(void **state)
 {
@@ -1025,10 +1020,10 @@ static void test_image_runs_a_config_to_done_with_the_watchdog_kicked(void **sta
     assert_int_equal(t.ready[0], IT2_OK);
     assert_int_equal(t.commands, 15);
     assert_int_equal(t.logs, 0);
-    assert_true(t.bye);
-    assert_int_equal(t.bye_words[BYE_RESULT], 0);
-    assert_int_equal(t.bye_words[BYE_FRAMES], 16); /* and the done one */
-    assert_true(t.bye_words[BYE_UPDATES] > 0);
+    assert_true(t.bye_seen);
+    assert_int_equal(t.bye.result, 0);
+    assert_int_equal(t.bye.frames, 16); /* and the done one */
+    assert_true(t.bye.updates > 0);
 }
 
 /* The bridge goes silent for 3 s in the middle of an episode (frame
@@ -1067,9 +1062,9 @@ static void test_lost_peer_stops_the_motors_and_the_run_goes_on_when_frames_retu
     assert_non_null(strstr(t.log[1], "frames again"));
     assert_int_equal(t.log_value[1], 5);
     assert_true(mcu_fake_watchdog_kicks() >= 2500); /* while it waited */
-    assert_true(t.bye);
-    assert_int_equal(t.bye_words[BYE_RESULT], 0);
-    assert_int_equal(t.bye_words[BYE_FRAMES], 11);
+    assert_true(t.bye_seen);
+    assert_int_equal(t.bye.result, 0);
+    assert_int_equal(t.bye.frames, 11);
 }
 
 /* The stored copy of a run's parameters, as payload bytes. */
@@ -1156,8 +1151,8 @@ static void test_a_reset_in_a_run_resumes_it_from_the_last_stored_copy(void **st
     assert_non_null(strstr(t.log[0], "reset by the watchdog: run resumed"));
     assert_int_equal(t.log_value[0], IT2_OK);
     assert_int_equal(t.commands, 6);
-    assert_int_equal(t.bye_words[BYE_RESULT], 0);
-    assert_int_equal(t.bye_words[BYE_PARAMS], 0);
+    assert_int_equal(t.bye.result, 0);
+    assert_int_equal(t.bye.params, 0);
     assert_int_equal(mcu_params_newest(&seq) >= 0, 1);
     assert_int_equal(seq, 2);
     p = stored_params(&n);
@@ -1181,7 +1176,7 @@ static void test_a_resumed_run_goes_on_learning_and_storing(void **state)
     assert_non_null(strstr(t.log[0], "reset: run resumed"));
     assert_int_equal(t.log_value[0], IT2_OK);
     assert_int_equal(t.commands, 10);
-    assert_true(t.bye_words[BYE_UPDATES] > 0);
+    assert_true(t.bye.updates > 0);
     assert_true(mcu_params_newest(&seq) >= 0);
     assert_int_equal(seq, 3); /* episode 0, episode 2, the end */
 }
@@ -1326,8 +1321,8 @@ static void test_an_uploaded_blob_is_what_the_run_runs(void **state)
         assert_int_equal(t.ready[1], IT2_OK);
         assert_int_equal(t.logs, 0);
         assert_int_equal(t.commands, 6);
-        assert_int_equal(t.bye_words[BYE_RESULT], 0);
-        assert_int_equal(t.bye_words[BYE_PARAMS], 0);
+        assert_int_equal(t.bye.result, 0);
+        assert_int_equal(t.bye.params, 0);
         assert_memory_equal(image_model()->params, deploy_params, image_model()->params_size);
         assert_true(mcu_params_newest(&seq) >= 0);
         assert_int_equal(seq, 1);
@@ -1367,9 +1362,9 @@ static void test_a_damaged_upload_is_refused_and_nothing_runs(void **state)
         assert_int_equal(t.log_value[0], IT2_E_CORRUPT);
         assert_int_equal(t.commands, 0);
         assert_true(t.stops >= 1);
-        assert_true(t.bye);
-        assert_int_equal((int32_t)t.bye_words[BYE_RESULT], IT2_E_CORRUPT);
-        assert_int_equal((int32_t)t.bye_words[BYE_PARAMS], IT2_E_CORRUPT);
+        assert_true(t.bye_seen);
+        assert_int_equal(t.bye.result, IT2_E_CORRUPT);
+        assert_int_equal(t.bye.params, IT2_E_CORRUPT);
         assert_true(mcu_params_newest(&seq) >= 0);
         assert_int_equal(seq, 1); /* only the copy before */
     }
@@ -1392,7 +1387,7 @@ static void test_an_uploaded_blob_of_another_network_is_refused_not_replaced(voi
     assert_int_equal(mcu_app_main(), 1);
     tx_see(&t);
     assert_int_equal(t.ready[0], IT2_E_VERSION);
-    assert_int_equal((int32_t)t.bye_words[BYE_PARAMS], IT2_E_VERSION);
+    assert_int_equal(t.bye.params, IT2_E_VERSION);
     assert_int_equal(t.commands, 0);
 }
 
@@ -1429,7 +1424,7 @@ static void test_upload_pieces_out_of_place_change_nothing(void **state)
         assert_int_equal(t.ack[a][1], taken[a]);
     }
     assert_int_equal(t.ack[t.acks - 1][1], n);
-    assert_int_equal(t.bye_words[BYE_CORRUPT], 1);
+    assert_int_equal(t.bye.corrupt, 1);
     assert_int_equal(t.ready[0], IT2_OK);
     assert_memory_equal(image_model()->params, deploy_params, image_model()->params_size);
 }
@@ -1444,7 +1439,7 @@ static void test_the_load_flag_with_nothing_stored_refuses_the_run(void **state)
     tx_see(&t);
     assert_int_equal(t.ready[0], IT2_E_NODATA);
     assert_int_equal(t.commands, 0);
-    assert_int_equal((int32_t)t.bye_words[BYE_RESULT], IT2_E_NODATA);
+    assert_int_equal(t.bye.result, IT2_E_NODATA);
 }
 
 int main(void)

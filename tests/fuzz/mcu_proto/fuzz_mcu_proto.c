@@ -1,6 +1,7 @@
-/* libFuzzer target: the MCU's UART protocol (hal/mcu/mcu_proto.c): the
- * frame parser mcu_rx_push on an arbitrary byte stream, and the payload
- * decoders of FRAME, COMMAND and CONFIG on arbitrary payloads.
+/* libFuzzer target: the MCU's UART protocol (hal/mcu/mcu_proto.c and the
+ * codecs generated from hal/mcu/proto/uart.msg): the frame parser
+ * mcu_rx_push on an arbitrary byte stream, and the payload decoders of
+ * every message on arbitrary payloads.
  *
  * Input: the whole input is the byte stream; its bytes after the first
  * are also each decoder's payload.
@@ -13,8 +14,9 @@
  *   - whatever the stream left it in, 110 bytes of 0x00 and then a good
  *     frame are received: 0 on every byte of the frame but its last;
  *   - a decoder refuses a payload of the wrong length (CORRUPT; CONFIG
- *     also INVAL for a field out of range) leaving its output untouched;
- *     what it accepts encodes back to the same bytes. */
+ *     also INVAL for a field out of range, PARAMS CORRUPT for a piece
+ *     past its blob's end) leaving its output untouched; what it accepts
+ *     encodes back to the same bytes. */
 #include "fuzz.h"
 #include "it2_err.h"
 #include "mcu_proto.h"
@@ -37,6 +39,27 @@ static void frame_bytes(uint8_t type, const uint8_t *payload, size_t n)
     tx_n = 0;
     mcu_tx_frame(tx_put, type, payload, n);
 }
+
+/* A generated codec of a message of fixed fields (tail: 1 when bytes may
+ * follow them): refuses a payload of another length untouched, else
+ * encodes the fields back to the payload's first bytes. */
+#define CHECK_FIXED(name, type, bytes, tail)                                         \
+    do {                                                                             \
+        type m_, m0_;                                                                \
+        static uint8_t o_[bytes];                                                    \
+        memset(&m0_, 0xA5, sizeof m0_);                                              \
+        m_ = m0_;                                                                    \
+        int e_ = name##_decode(p, n, &m_);                                           \
+        int ok_ = (tail) ? n >= (bytes) : n == (bytes);                              \
+        FUZZ_CHECK(e_ == (ok_ ? IT2_OK : IT2_E_CORRUPT), #name " of %zu bytes: %d", n, \
+                   e_);                                                              \
+        if (e_ == IT2_OK) {                                                          \
+            FUZZ_CHECK(name##_encode(&m_, o_) == (bytes), #name " encode size");     \
+            FUZZ_CHECK(memcmp(o_, p, bytes) == 0, #name " does not round-trip");     \
+        } else {                                                                     \
+            FUZZ_CHECK(memcmp(&m_, &m0_, sizeof m_) == 0, #name " written on error"); \
+        }                                                                            \
+    } while (0)
 
 static void check_decoders(const uint8_t *p, size_t n)
 {
@@ -84,6 +107,33 @@ static void check_decoders(const uint8_t *p, size_t n)
     } else {
         FUZZ_CHECK(err == IT2_E_CORRUPT || err == IT2_E_INVAL, "CONFIG decode: %d", err);
         FUZZ_CHECK(memcmp(&g, &g0, sizeof g) == 0, "CONFIG written on error");
+    }
+
+    CHECK_FIXED(mcu_hello, struct mcu_hello, MCU_HELLO_BYTES, 0);
+    CHECK_FIXED(mcu_config_head, struct mcu_config_head, MCU_CONFIG_BYTES, 1);
+    CHECK_FIXED(mcu_log_head, struct mcu_log_head, MCU_LOG_BYTES, 1);
+    CHECK_FIXED(mcu_bye, struct mcu_bye, MCU_BYE_BYTES, 0);
+    CHECK_FIXED(mcu_params_head, struct mcu_params_head, MCU_PARAMS_BYTES, 1);
+    CHECK_FIXED(mcu_params_ack, struct mcu_params_ack, MCU_PARAMS_ACK_BYTES, 0);
+    CHECK_FIXED(mcu_ready, struct mcu_ready, MCU_READY_BYTES, 0);
+
+    if (n <= MCU_PROTO_RX_MAX) { /* what the receiver hands on */
+        struct mcu_params_piece pc, pc0;
+        memset(&pc0, 0xA5, sizeof pc0);
+        pc = pc0;
+        err = mcu_params_decode(p, n, &pc);
+        if (err == IT2_OK) {
+            FUZZ_CHECK(pc.n >= 1u && pc.n <= MCU_PARAMS_PIECE_MAX && pc.off <= pc.total &&
+                           pc.n <= pc.total - pc.off && pc.data == p + MCU_PARAMS_BYTES,
+                       "PARAMS piece off %u n %zu of %u accepted", (unsigned)pc.off, pc.n,
+                       (unsigned)pc.total);
+            FUZZ_CHECK(mcu_params_encode(pc.total, pc.off, pc.data, pc.n, out) == n &&
+                           memcmp(out, p, n) == 0,
+                       "PARAMS does not round-trip");
+        } else {
+            FUZZ_CHECK(err == IT2_E_CORRUPT, "PARAMS decode: %d", err);
+            FUZZ_CHECK(memcmp(&pc, &pc0, sizeof pc) == 0, "PARAMS written on error");
+        }
     }
 }
 
@@ -199,7 +249,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     seed_n = 0;
     {
         uint8_t hello[MCU_HELLO_BYTES] = { 2, 0, 0, 0, 100, 0, 0, 0 };
-        uint8_t bye[4 + 4 * MCU_BYE_WORDS] = { 0 };
+        uint8_t bye[MCU_BYE_BYTES] = { 0 };
         seed_frame(MCU_MSG_HELLO, hello, sizeof hello);
         seed_frame(MCU_MSG_LOG, (const uint8_t *)"\x01\0\0\0bad sensor frame", 20);
         seed_frame(MCU_MSG_BYE, bye, sizeof bye);
