@@ -14,13 +14,17 @@
 #             len and payload
 #
 # Lines: `key value` settings; `import HEADER NAME...` takes integer
-# defines the fields' counts use; `bits NAME` a set of flag values;
+# defines (`#define NAME <decimal>`) that fields' counts use; `bits NAME`
+# then indented `FLAG VALUE` lines, a set of flags (C: MCU_NAME_FLAG);
 # `message NAME ID from SENDER [as STRUCT [in HEADER]]` then its fields,
 # indented, `TYPE NAME[COUNT] [BITS]`. TYPE is u8, i8, u16, i16, u32,
 # i32, u64, i64 or f32; a last field `bytes NAME` is the rest of the
-# payload. The C struct of a message is mcu_<name> unless `as` names
-# another; `in HEADER` says it is that header's (checked field by field
-# at compile time, not generated). `#` starts a comment.
+# payload, up to what the receiver takes. The C struct of a message is
+# mcu_<name>, or mcu_<name>_head (its fields before the bytes) for one
+# ending in bytes, unless `as` names another; `in HEADER` says it is that
+# header's (not generated: checked field by field at compile time).
+# HEADER paths are from the repository's root. `#` starts a comment; an
+# indented comment line goes on with the one above.
 
 version 5
 sync 0xA5 0x5A
