@@ -49,14 +49,23 @@ def layout(m):
 
 
 def runs(m):
-    """[(struct offset, wire offset, bytes)] copies, adjacent fields merged."""
+    """[(struct offset, wire offset, bytes, first field, last field)]
+    copies, adjacent fields merged."""
     out = []
     for f, s, w in layout(m):
         if out and out[-1][0] + out[-1][2] == s and out[-1][1] + out[-1][2] == w:
-            out[-1] = (out[-1][0], out[-1][1], out[-1][2] + f.size)
+            out[-1] = out[-1][:2] + (out[-1][2] + f.size, out[-1][3], f.name)
         else:
-            out.append((s, w, f.size))
+            out.append((s, w, f.size, f.name, f.name))
     return out
+
+
+def at(base, off):
+    return "%s + %d" % (base, off) if off else base
+
+
+def fields_note(first, last):
+    return " /* %s */" % (first if first == last else "%s .. %s" % (first, last))
 
 
 def noted(line, note, indent=""):
@@ -185,13 +194,15 @@ def source(s, rel):
         check = "n < %s" % upper(m) if m.tail else "n != %s" % upper(m)
         o += ["int %s_decode(const uint8_t *p, size_t n, struct %s *m)" % (n, name), "{",
               "    if (%s) {" % check, "        return IT2_E_CORRUPT;", "    }"]
-        for so, wo, k in runs(m):
-            o.append("    memcpy((uint8_t *)m + %d, p + %d, %d);" % (so, wo, k))
+        for so, wo, k, first, last in runs(m):
+            o.append("    memcpy(%s, %s, %d);%s" % (at("(uint8_t *)m", so), at("p", wo), k,
+                                                   fields_note(first, last)))
         o += ["    return IT2_OK;", "}", "",
               "size_t %s_encode(const struct %s *m, uint8_t out[%s])" % (n, name, upper(m)),
               "{"]
-        for so, wo, k in runs(m):
-            o.append("    memcpy(out + %d, (const uint8_t *)m + %d, %d);" % (wo, so, k))
+        for so, wo, k, first, last in runs(m):
+            o.append("    memcpy(%s, %s, %d);%s" % (at("out", wo), at("(const uint8_t *)m", so), k,
+                                                   fields_note(first, last)))
         o += ["    return %s;" % upper(m), "}", ""]
     return "\n".join(o)
 
