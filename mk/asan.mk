@@ -74,7 +74,7 @@ UBMCU_FW_OBJS = $(FW_SRCS:%.c=$(UBMCU)/obj/%.o)
 UBMCU_FW_LIB  := $(UBMCU)/libit2fw.a
 UBMCU_FAKE_LIB := $(UBMCU)/libhalfake.a
 UBMCU_SUPPORT_OBJS = $(SUPPORT_SRCS:%.c=$(UBMCU)/obj/%.o)
-UBMCU_HAL_OBJS = $(MCU_HOST_SRCS:%.c=$(UBMCU)/obj/%.o)
+UBMCU_HAL_OBJS = $(MCU_HOST_SRCS:%.c=$(UBMCU)/obj/%.o) $(UBMCU)/obj/gen/uart/mcu_uart.o
 UBMCU_ND2_OBJS = $(ND2_HOST_SRCS:%.c=$(UBMCU)/nd2/%.o)
 
 $(UBMCU)/obj/firmware/%.o: firmware/%.c mk/asan.mk
@@ -85,21 +85,25 @@ $(UBMCU)/obj/hal/fake/%.o: hal/fake/%.c mk/asan.mk
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
 
-$(UBMCU)/obj/hal/mcu/%.o: hal/mcu/%.c mk/asan.mk
+$(UBMCU)/obj/hal/mcu/%.o: hal/mcu/%.c mk/asan.mk | $(MCU_HOST_UART_H)
 	@mkdir -p $(@D)
 	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
 
-$(UBMCU)/nd2/%.o: %.c mk/asan.mk
+$(UBMCU)/obj/gen/uart/%.o: $(MCU_HOST_UART)/%.c mk/asan.mk
+	@mkdir -p $(@D)
+	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+
+$(UBMCU)/nd2/%.o: %.c mk/asan.mk | $(MCU_HOST_UART_H)
 	@mkdir -p $(@D)
 	$(CC) $(MCU_HOST_CFLAGS) $(ND2_HOST_CFLAGS) $(FW_WARN) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
 
-$(UBMCU)/obj/tests/%.o: tests/%.c mk/asan.mk
+$(UBMCU)/obj/tests/%.o: tests/%.c mk/asan.mk | $(MCU_HOST_UART_H)
 	@mkdir -p $(@D)
-	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu -I$(MCU_HOST_UART) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
 
-$(UBMCU)/nd2/test_nd2_regs.o: tests/mcu/test_nd2_regs.c mk/asan.mk
+$(UBMCU)/nd2/test_nd2_regs.o: tests/mcu/test_nd2_regs.c mk/asan.mk | $(MCU_HOST_UART_H)
 	@mkdir -p $(@D)
-	$(CC) $(TEST_CFLAGS) -Ihal/mcu $(ND2_HOST_CFLAGS) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu -I$(MCU_HOST_UART) $(ND2_HOST_CFLAGS) $(UBMCU_DEFS) $(UBMCU_FLAGS) -MMD -MP -c $< -o $@
 
 $(UBMCU_FW_LIB): $(UBMCU_FW_OBJS)
 	rm -f $@ && $(AR) rcs $@ $^
