@@ -288,6 +288,19 @@ def test_short_training_run_writes_a_valid_result():
 
 
 @case
+def test_a_clean_run_prints_no_counters_line_unless_verbose():
+    with tempfile.TemporaryDirectory() as tmp:
+        for transport in ("lcm", "inproc"):
+            # noise 0: noisy ranges past the sensor's reach are clamped, and counted
+            quiet = experiment(tmp, noise="0", extra=("--transport", transport))
+            loud = experiment(tmp, noise="0", extra=("--transport", transport, "--verbose"))
+            assert quiet.returncode == 0 and loud.returncode == 0, (quiet.stderr, loud.stderr)
+            assert "counters:" not in quiet.stderr, (transport, quiet.stderr)
+            lines = [l for l in loud.stderr.splitlines() if l.startswith("it2nav: counters:")]
+            assert len(lines) == 1 and " frames=" in lines[0], (transport, loud.stderr)
+
+
+@case
 def test_result_records_the_resolved_settings_map_hash_and_version():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, extra=("--k-obs", "0.05", "--range-origin", "surface"))
@@ -336,6 +349,19 @@ def test_a_bad_option_or_map_stops_before_anything_starts():
 
 
 @case
+def test_params_of_another_algorithm_stop_the_run_before_it_starts_naming_both_kinds():
+    with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+        assert experiment(a, 5, noise="0", extra=("--transport", "inproc")).returncode == 0
+        out = os.path.join(b, "out")
+        p = experiment(out, 5, algo="fnn-q", extra=(
+            "--episodes", "0", "--params-in", os.path.join(a, "params.bin")))
+        assert p.returncode == 2, (p.returncode, p.stderr)
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and "holds it2fnn-q" in lines[0] and "needs fnn-q" in lines[0], lines
+        assert not os.path.exists(out)
+
+
+@case
 def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         assert experiment(a, 5, noise="0").returncode == 0
@@ -345,6 +371,8 @@ def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
         assert p.returncode == 0, p.stderr
         r = json.load(open(os.path.join(b, "result.json")))
         assert r["episodes"] == [] and r["eval"] == trained["eval"]
+        ctl = r["config"]["controller"]
+        assert (ctl["learn"], ctl["explore"]) == (0, 0), "a greedy-only run says it did not learn"
         with open(params, "rb") as f:
             assert r["params_sha256"] == hashlib.sha256(f.read()).hexdigest()
         assert r["config_id"] != trained["config_id"]

@@ -68,8 +68,8 @@ CTL = paths.IT2NAV_BIN
 INPROC = os.path.join(BUILD, "it2inproc")
 TRANSPORTS = ("lcm", "inproc")
 # Options this script owns and hands on itself.
-OWN = ("map", "algo", "episodes", "seed", "out", "transport", "lcm", "quiet", "dry-run",
-       "params-in")
+OWN = ("map", "algo", "episodes", "seed", "out", "transport", "lcm", "quiet", "verbose",
+       "dry-run", "params-in")
 
 
 def fail(msg, status=1):
@@ -118,6 +118,10 @@ def split_args(a, routes):
             continue
         args = ["--" + name] + ([v] if takes else [])
         (a.ctl_args if who == "controller" else a.sim_args).extend(args)
+    # A run of no training episode is the greedy run alone: its config says
+    # that nothing learned or explored (the greedy run does neither anyway).
+    if a.episodes.strip() == "0":
+        a.ctl_args += [o for o in ("--no-learn", "--no-explore") if o not in a.ctl_args]
 
 
 def parse_args(argv):
@@ -134,6 +138,8 @@ def parse_args(argv):
                         "inproc: one process, same results, no bus")
     p.add_argument("--lcm", help="LCM URL (default: a private one); --transport lcm only")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--verbose", action="store_true",
+                   help="the controller's counters line even on a clean run")
     p.add_argument("--dry-run", action="store_true",
                    help="print the resolved config and config_id as JSON; run nothing")
     p.add_argument("--params-in", metavar="FILE",
@@ -146,11 +152,15 @@ def parse_args(argv):
     return a
 
 
-def resolve(a):
+def resolve(a, check_params=True):
     """Both programs' resolved settings (their own checks: exit 2 with
-    their one line on a bad option or map), the map's hash, the version."""
+    their one line on a bad option or map), the map's hash, the version.
+    With check_params, the controller also checks that --params-in's file
+    fits the run."""
     out = {}
-    for who, cmd in (("controller", [CTL, "config", *a.ctl_args]),
+    given = check_params and getattr(a, "params_in", None)
+    params = ["--params-in", a.params_in] if given else []
+    for who, cmd in (("controller", [CTL, "config", *params, *a.ctl_args]),
                      ("simulator", [SIM, "--map", a.map, "--print-config", *a.sim_args])):
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
@@ -200,7 +210,8 @@ def run_lcm(a, key_path):
     sim_out = os.path.join(a.out, "sim.json")
     ctl_cmd = [CTL, "run", "--lcm", url, "--key-file", key_path,
                "--params-out", os.path.join(a.out, "params.bin"),
-               *(["--params-in", a.params_in] if a.params_in else []), *a.ctl_args]
+               *(["--params-in", a.params_in] if a.params_in else []),
+               *(["--verbose"] if a.verbose else []), *a.ctl_args]
     sim_cmd = [SIM, "--map", a.map, "--lcm", url, "--key-file", key_path, "--out", sim_out,
                *a.sim_args]
 
@@ -235,7 +246,8 @@ def run_inproc(a):
     sim_out = os.path.join(a.out, "sim.json")
     cmd = [INPROC, "--map", a.map, "--out", sim_out, *a.sim_args, "--",
            "--params-out", os.path.join(a.out, "params.bin"),
-           *(["--params-in", a.params_in] if a.params_in else []), *a.ctl_args]
+           *(["--params-in", a.params_in] if a.params_in else []),
+           *(["--verbose"] if a.verbose else []), *a.ctl_args]
     rc = progress(subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True), a.quiet)
     if rc != 0:
         fail(f"it2inproc exited with status {rc}")
@@ -261,6 +273,14 @@ def result_of(settings, sim_out):
         result["aborted"] = sim["aborted"]
     result.update(settings)
     return result
+
+
+def training_summary(result):
+    """What training did, for the run's last line."""
+    first = result["first_goal_episode"]
+    return (f"first goal at episode {first}" if first is not None
+            else "no training episode reached the goal" if result["episodes"]
+            else "no training")
 
 
 def write_result(a, settings, sim_out):
@@ -293,9 +313,6 @@ def main(argv):
               f"after {steps} step{'' if steps == 1 else 's'} ({len(result['episodes'])} "
               f"training episodes done); wrote {path} (\"complete\": false)", file=sys.stderr)
         sys.exit(3)
-    ev, first = result["eval"], result["first_goal_episode"]
-    trained = (f"first goal at episode {first}" if first is not None
-               else "no training episode reached the goal" if result["episodes"]
-               else "no training")
+    ev = result["eval"]
     print(f"eval: {ev['outcome']} in {ev['steps']} steps ({ev['sim_time_s']} s), "
-          f"{trained}; wrote {path}")
+          f"{training_summary(result)}; wrote {path}")

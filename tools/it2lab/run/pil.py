@@ -220,7 +220,8 @@ def main(argv):
     a = parse_args(argv)
     a.transport = "pil"  # the simulator over LCM, the firmware in QEMU over its UART
     signal.signal(signal.SIGTERM, experiment.on_sigterm)  # the key's directory removed
-    settings = experiment.resolve(a)
+    # The board checks the parameter file itself: that is what a PIL run tests.
+    settings = experiment.resolve(a, check_params=False)
     tmp = tempfile.mkdtemp(prefix="it2pil-")
     try:
         sim_out, wall = run(a, tmp)
@@ -229,10 +230,8 @@ def main(argv):
     path, result = write_result(a, settings, sim_out)
     steps = sum(e["steps"] for e in result["episodes"]) + (result["eval"] or {}).get("steps", 0)
     ev = result["eval"]
-    first = result["first_goal_episode"]
-    trained = (f"first goal at episode {first}" if first is not None
-               else "no training episode reached the goal")
-    print(f"pil: eval: {ev['outcome']} in {ev['steps']} steps, {trained}; "
+    print(f"pil: eval: {ev['outcome']} in {ev['steps']} steps, "
+          f"{experiment.training_summary(result)}; "
           f"{steps} steps in {wall:.1f} s "
           f"({1000 * wall / max(steps, 1):.2f} ms per step); wrote {path}")
     if a.compare:

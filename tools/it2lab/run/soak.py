@@ -99,7 +99,7 @@ def run(a):
     if os.path.exists(params):
         os.remove(params)
     ctl_cmd = [a.ctl, "run", "--lcm", url, "--key-file", a.key_file, "--seed", a.seed,
-               "--params-out", params]
+               "--params-out", params, "--verbose"]
     sim_cmd = [a.sim, "--map", a.map, "--lcm", url, "--key-file", a.key_file,
                "--episodes", str(episodes),
                "--max-steps", str(a.max_steps), "--seed", a.seed, "--noise", a.noise,
