@@ -113,7 +113,7 @@ int run_main(int argc, char** argv)
     Link link(opt.lcm_url, opt.insecure ? nullptr : &key);
     OPENSSL_cleanse(key.data(), key.size());
     if (!link.good()) {
-        std::fprintf(stderr, "error: it2sim: cannot open LCM provider '%s' (try tools/lcm-net)\n",
+        std::fprintf(stderr, "error: it2sim: cannot open LCM provider '%s' (try scripts/lcm-net)\n",
                      opt.lcm_url.c_str());
         return 1;
     }

@@ -1,5 +1,5 @@
 /* The MCU binding of hal.h: frames over the board's UART (mcu_proto.h)
- * in lockstep with tools/pil-bridge, parameters in the board's flash
+ * in lockstep with the bridge (it2 mcu bridge), parameters in the board's flash
  * slots (mcu_params.h), time from the board clock.
  *
  * As on the host, a frame repeated by the peer (same seq) is answered

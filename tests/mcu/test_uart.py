@@ -11,7 +11,7 @@ Python codec (tools/it2lab/mcu/uart.py) reads the C bytes back to those
 values, and builds the same bytes from them. CC compiles what the schema
 generates (scripts/uartgen.py) against the firmware's headers: a schema
 and a struct that disagree must not build; and probes of it2_err.h, for
-tools/it2lab/mcu/errors.py. Prints CMocka-like lines so tools/run-tests
+tools/it2lab/mcu/errors.py. Prints CMocka-like lines so scripts/run-tests
 counts each case.
 """
 import os
