@@ -8,9 +8,9 @@ messages as the firmware's code puts them on the wire, with the values they
 carry. Both ways for each: the
 bridge's receiver and decoders read the C bytes back to those values, and
 the bridge's encoder (its frame function and payload layouts) builds the
-same bytes from those values; the bridge's layouts, ids and the error
-codes it explains are those of hal/mcu/proto/uart.msg and firmware/it2_err.h
-(tools/it2lab/mcu). it2 mcu bridge is imported as a module (importlib), its
+same bytes from those values. The bridge's layouts and ids are
+it2lab.mcu.uart's (hal/mcu/proto/uart.msg); tests/mcu/test_uart.py checks
+that codec and the error codes on their own. it2 mcu bridge is imported as a module (importlib), its
 main not run. Needs the venv's lcm and the generated types on PYTHONPATH.
 Prints CMocka-like lines so scripts/run-tests counts each case.
 """
@@ -24,7 +24,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
 import cmocka_runner  # noqa: E402
-from it2lab.mcu import errors, uart  # noqa: E402
 from it2nav import sensor_frame_t  # noqa: E402
 
 CASES = []
@@ -213,30 +212,6 @@ def test_the_bridge_speaks_the_firmwares_protocol_version():
     _, want = vectors()["HELLO"]
     same("PROTO_VERSION of it2 mcu bridge (MCU_PROTO_VERSION in hal/mcu/mcu_proto.h)",
          BRIDGE.PROTO_VERSION, want["version"])
-
-
-@case
-def test_the_bridges_layouts_are_the_schemas():
-    for name, fmt in (("HELLO", "HELLO_FMT"), ("PARAMS", "PARAMS_HEAD"), ("PARAMS_ACK", "ACK_FMT"),
-                      ("READY", "READY_FMT"), ("FRAME", "FRAME_FMT"), ("COMMAND", "COMMAND_FMT"),
-                      ("BYE", "BYE_FMT")):
-        got, want = getattr(BRIDGE, fmt), uart.MESSAGES[name].struct
-        assert struct.calcsize(got.format) == want.size and \
-            got.unpack(bytes(range(want.size))) == want.unpack(bytes(range(want.size))), \
-            "the bridge's %s (%s) is not uart.msg's %s (%s)" % (fmt, got.format, name, want.format)
-        same("the bridge's id of %s" % name, getattr(BRIDGE, name), uart.MESSAGES[name].id)
-    same("the bridge's BYE_FIELDS", list(BRIDGE.BYE_FIELDS),
-         list(uart.BYE.unpack(bytes(uart.BYE.size))._fields[1:]))
-    same("the bridge's CFG_LOAD, CFG_SAVE", [BRIDGE.CFG_LOAD, BRIDGE.CFG_SAVE],
-         [uart.CFG.LOAD, uart.CFG.SAVE])
-    same("the bridge's SYNC, MAX_PAYLOAD", [list(BRIDGE.SYNC), BRIDGE.MAX_PAYLOAD],
-         [list(uart.SYNC), uart.MAX_PAYLOAD])
-
-
-@case
-def test_every_code_the_bridge_explains_is_the_firmwares():
-    for code, (_, name) in BRIDGE.WHY_REFUSED.items():
-        same("the value of %s (firmware/it2_err.h)" % name, errors.CODES.get(name), code)
 
 
 def main(argv):

@@ -68,93 +68,35 @@ import socket
 import struct
 import sys
 import time
-import zlib
 
 import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
 from it2lab.common import lcmwire, robot  # (hal.h's robot block: beams, actions)
+from it2lab.mcu import errors, uart
 
-# The codec below is tests/mcu/test_proto.py's subject: byte for byte
-# against hal/mcu/mcu_proto.c (tests/mcu/proto_vectors.c).
-PROTO_VERSION = 5
-SYNC = b"\xa5\x5a"
-HELLO, CONFIG, FRAME, COMMAND, LOG, BYE, PARAMS, PARAMS_ACK, READY = range(1, 10)
-CFG_LOAD, CFG_SAVE = 0x01, 0x02
-HELLO_FMT = struct.Struct("<II")                # 8 bytes: version, rx_max
-PARAMS_HEAD = struct.Struct("<II")              # total, off; then the piece
-ACK_FMT = struct.Struct("<iI")                  # result, bytes taken
-READY_FMT = struct.Struct("<ii")                # result, params load result
-FRAME_FMT = struct.Struct("<qiii%dffff5B" % robot.BEAMS)   # 97 bytes
-COMMAND_FMT = struct.Struct("<qiffi%dffi" % robot.ACTIONS)  # 52 bytes
-BYE_FMT = struct.Struct("<i10Ii")
-BYE_FIELDS = ("frames", "repeats", "stale", "corrupt", "ignored", "stack_bytes",
-              "updates", "refused", "step_ticks_max", "clock_hz", "params")
-MAX_PAYLOAD = 120
+# Every layout, id and constant of the wire is hal/mcu/proto/uart.msg's,
+# through it2lab.mcu.uart (the firmware's C codecs are generated from the
+# same file); tests/mcu/test_uart.py and test_proto.py hold both to the
+# firmware's bytes.
+PROTO_VERSION, SYNC, MAX_PAYLOAD = uart.VERSION, uart.SYNC, uart.MAX_PAYLOAD
+HELLO, CONFIG, FRAME, COMMAND, LOG, BYE, PARAMS, PARAMS_ACK, READY = (
+    uart.MESSAGES[n].id for n in ("HELLO", "CONFIG", "FRAME", "COMMAND", "LOG", "BYE",
+                                  "PARAMS", "PARAMS_ACK", "READY"))
+CFG_LOAD, CFG_SAVE = uart.CFG.LOAD, uart.CFG.SAVE
+HELLO_FMT, ACK_FMT, READY_FMT = (uart.MESSAGES[n].struct for n in ("HELLO", "PARAMS_ACK", "READY"))
+PARAMS_HEAD = uart.MESSAGES["PARAMS"].struct     # total, off; then the piece
+FRAME_FMT, COMMAND_FMT, BYE_FMT = (uart.MESSAGES[n].struct for n in ("FRAME", "COMMAND", "BYE"))
+BYE_FIELDS = tuple(f.name for f in uart.MESSAGES["BYE"].fields[1:])  # after the result
 REST_TIMEOUT = 0.05  # s for the rest of a message begun: the firmware sends it whole
 # --eth: broadcast to, from a locally administered address, ethertype 0x88B5.
 ETH_HEAD = b"\xff" * 6 + b"\x02\x00\x00\x00\x00\x01" + b"\x88\xb5"
-
-# firmware/it2_err.h, as a refused parameter blob reads to a person.
-WHY_REFUSED = {
-    -5: ("the flash failed", "IT2_E_IO"),
-    -12: ("larger than a flash slot", "IT2_E_NOMEM"),
-    -22: ("its pieces came out of order", "IT2_E_INVAL"),
-    -61: ("no whole copy reached the flash", "IT2_E_NODATA"),
-    -71: ("another network or layout version", "IT2_E_VERSION"),
-    -84: ("damaged: its CRC or header does not check", "IT2_E_CORRUPT"),
-}
+encode = uart.frame
+Receiver = uart.Receiver
 
 
 def log(msg):
     print(f"pil-bridge: {msg}", file=sys.stderr, flush=True)
-
-
-def encode(kind, payload):
-    head = bytes([kind, len(payload)])
-    return SYNC + head + payload + struct.pack("<I", zlib.crc32(head + payload))
-
-
-class Receiver:
-    """Byte stream -> whole frames, as mcu_rx_push does on the MCU."""
-
-    def __init__(self):
-        self.buf = bytearray()
-        self.corrupt = 0
-
-    def feed(self, data):
-        self.buf += data
-        out = []
-        while True:
-            i = self.buf.find(SYNC)
-            if i < 0:
-                del self.buf[:max(0, len(self.buf) - 1)]  # keep a trailing 0xA5
-                return out
-            del self.buf[:i]
-            if len(self.buf) < 4:
-                return out
-            kind, n = self.buf[2], self.buf[3]
-            if n > MAX_PAYLOAD:
-                self.corrupt += 1
-                del self.buf[:2]
-                continue
-            if len(self.buf) < 4 + n + 4:
-                return out
-            body = bytes(self.buf[2:4 + n])
-            crc, = struct.unpack_from("<I", self.buf, 4 + n)
-            if zlib.crc32(body) != crc:
-                self.corrupt += 1
-                del self.buf[:2]   # resynchronise on the next sync
-                continue
-            out.append((kind, body[2:]))
-            del self.buf[:4 + n + 4]
-
-    def missing(self):
-        """Bytes still to come of the frame begun in the buffer (0: none
-        begun, or its length not in yet)."""
-        if len(self.buf) < 4 or self.buf[:2] != SYNC or self.buf[3] > MAX_PAYLOAD:
-            return 0
-        return max(0, 4 + self.buf[3] + 4 - len(self.buf))
 
 
 def hello_fields(payload):
@@ -306,10 +248,10 @@ class Bridge:
                 return
             self.stats["commands_out" if m.seq >= 0 else "stops"] += 1
             self.lc.publish("IT2_MOTORS", self.pairing.stamp(m))
-        elif kind == LOG and len(payload) >= 4:
+        elif kind == LOG and len(payload) >= uart.MESSAGES["LOG"].size:
             self.stats["logs"] += 1
-            value, = struct.unpack_from("<i", payload)
-            line = f"mcu: {payload[4:].decode('ascii', 'replace')} ({value})"
+            entry = uart.MESSAGES["LOG"].unpack(payload)
+            line = f"mcu: {entry.text.decode('ascii', 'replace')} ({entry.value})"
             if self.configuring:
                 self.held.append(line)
             else:
@@ -521,7 +463,7 @@ def main(argv):
     except Refused as e:
         code = e.args[0]
         what = f"the parameters in {a.params}" if a.params else "the run"
-        why, name = WHY_REFUSED.get(code, ("error", "IT2_E_?"))
+        why, name = errors.why_refused(code)
         log(f"error: the firmware refused {what}: {why} ({name}, {code}); "
             f"nothing run, the motors stopped")
         if a.stats:
