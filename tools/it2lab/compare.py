@@ -29,7 +29,7 @@ import resource
 import subprocess
 import time
 
-from it2lab.common import algos, paths
+from it2lab.common import algos, cli, paths
 from it2lab.study.stats import mean_ci, median_ci, wilson
 from it2lab.study.sweep import parse_seeds
 
@@ -346,7 +346,7 @@ def plot(curves, path):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 compare", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 compare", __doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
     f = sub.add_parser("firmware")
     f.add_argument("--out", required=True)

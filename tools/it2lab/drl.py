@@ -37,7 +37,7 @@ try:
 except ModuleNotFoundError as e:    # `it2 drl --help` without the drl extra
     np = Missing(e)
 
-from it2lab.common import atomic
+from it2lab.common import atomic, cli
 from it2lab.common.paths import ROOT, it2
 from it2lab.study.sweep import parse_seeds
 
@@ -254,7 +254,7 @@ def study(a):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 drl", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 drl", __doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
     r.add_argument("--algo", choices=("dqn", "ppo"), required=True)

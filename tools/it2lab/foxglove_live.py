@@ -20,6 +20,7 @@ import sys
 import time
 
 from it2lab import mcap_export as mx
+from it2lab.common import cli
 
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
 
@@ -59,7 +60,7 @@ class Live:
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2 foxglove", description=__doc__.split("\n")[0])
+    ap = cli.Parser("it2 foxglove", __doc__)
     ap.add_argument("--map", required=True)
     ap.add_argument("--lcm", default=DEFAULT_URL, help="LCM URL (default: LCM's)")
     ap.add_argument("--host", default="127.0.0.1")

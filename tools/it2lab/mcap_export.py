@@ -28,7 +28,7 @@ import math
 import os
 import sys
 
-from it2lab.common import geometry, lcmwire, robot
+from it2lab.common import cli, geometry, lcmwire, robot
 from it2lab.common.extras import Missing
 
 try:
@@ -316,7 +316,7 @@ def map_of(log, given):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2 mcap", description=__doc__.split("\n")[0])
+    ap = cli.Parser("it2 mcap", __doc__)
     ap.add_argument("log")
     ap.add_argument("--out", required=True, help="the Foxglove MCAP file to write")
     ap.add_argument("--ros2", metavar="DIR", help="also a ROS 2 bag (MCAP storage) in DIR")

@@ -12,10 +12,11 @@ states), not a measurement of one."""
 import argparse
 import json
 import sys
+from it2lab.common import cli
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 mcu bench", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 mcu bench", __doc__)
     p.add_argument("--hz", type=float, required=True, help="clock to convert to")
     p.add_argument("--json", help="also write the instruction counts here (make bench reads them)")
     p.add_argument("--budget", action="append", default=[], metavar="KEY=N",

@@ -72,7 +72,7 @@ import time
 import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
-from it2lab.common import lcmwire, robot  # (hal.h's robot block: beams, actions)
+from it2lab.common import cli, lcmwire, robot  # (robot: hal.h's beams, actions)
 from it2lab.mcu import errors, uart
 
 # Every layout, id and constant of the wire is hal/mcu/proto/uart.msg's,
@@ -415,7 +415,7 @@ def write_stats(path, b, bye):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 mcu bridge", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 mcu bridge", __doc__)
     p.add_argument("--socket", required=True, help="unix socket of QEMU's UART0")
     p.add_argument("--lcm", required=True, help="LCM URL of the simulator")
     p.add_argument("--config", required=True, type=bytes.fromhex, metavar="HEX",

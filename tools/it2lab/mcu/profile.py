@@ -24,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+from it2lab.common import cli
 
 
 def fail(msg):
@@ -91,7 +92,7 @@ def report(title, frames, top):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 mcu profile", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 mcu profile", __doc__)
     p.add_argument("--elf", required=True, help="the bench image (build/mcu/tests/bench.elf)")
     p.add_argument("--qemu", required=True, help="QEMU command line without -kernel")
     p.add_argument("--top", type=int, default=16, help="functions listed per kind of step")

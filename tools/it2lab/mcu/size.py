@@ -43,6 +43,7 @@ import os
 import re
 import subprocess
 import sys
+from it2lab.common import cli
 
 EXC_FRAME = 108          # 26 words of FP extended frame + 1 alignment word
 # Handlers that return to what they interrupted (the fault handlers end the
@@ -504,7 +505,7 @@ def fmt_path(path):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 mcu size", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 mcu size", __doc__)
     p.add_argument("--elf", required=True)
     p.add_argument("--map", help="linker map (default: ELF with .map)")
     p.add_argument("--ci-dir", required=True)

@@ -55,11 +55,12 @@ is incomplete (result.json written with "complete": false).
 import argparse
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 
-from it2lab.common import atomic, lcm_url, lcmwire, paths, provenance
+from it2lab.common import atomic, cli, lcm_url, lcmwire, paths, provenance
 
 ROOT = paths.ROOT
 BUILD = paths.BUILD
@@ -125,9 +126,8 @@ def split_args(a, routes):
 
 
 def parse_args(argv):
-    p = argparse.ArgumentParser(prog="it2 run", description=__doc__.split("\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter,
-                                epilog="Options are checked by the programs they go to.")
+    p = cli.Parser("it2 run", __doc__,
+                   epilog="Options are checked by the programs they go to.")
     p.add_argument("--map", required=True, help="map file (JSON)")
     p.add_argument("--algo", required=True, help="it2fnn-q, fnn-q, fnn-q81 or bp-q")
     p.add_argument("--episodes", required=True, help="training episodes before the greedy run")
@@ -152,11 +152,22 @@ def parse_args(argv):
     return a
 
 
-def resolve(a, check_params=True):
+def refusal(stderr, prog):
+    """A program's refusal of an option or map as the user's command's own
+    line: "error: it2sim: --episodes ..." becomes "error: it2 run: --episodes
+    ...", its hints at the program's --help left out."""
+    lines = [l for l in stderr.splitlines() if l.startswith("error: ")]
+    if not lines:
+        return stderr
+    why = re.sub(r"^error: (it2sim|it2nav \w+): ", "", lines[0])
+    return "error: %s: %s\n" % (prog, why)
+
+
+def resolve(a, check_params=True, prog="it2 run"):
     """Both programs' resolved settings (their own checks: exit 2 with
-    their one line on a bad option or map), the map's hash, the version.
-    With check_params, the controller also checks that --params-in's file
-    fits the run."""
+    their one line on a bad option or map, said as prog's), the map's hash,
+    the version. With check_params, the controller also checks that
+    --params-in's file fits the run."""
     out = {}
     given = check_params and getattr(a, "params_in", None)
     params = ["--params-in", a.params_in] if given else []
@@ -164,7 +175,7 @@ def resolve(a, check_params=True):
                      ("simulator", [SIM, "--map", a.map, "--print-config", *a.sim_args])):
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
-            sys.stderr.write(p.stderr)
+            sys.stderr.write(refusal(p.stderr, prog))
             sys.exit(2)
         out[who] = json.loads(p.stdout)
     map_sha = provenance.file_sha256(a.map)

@@ -22,7 +22,7 @@ import sys
 import time
 from urllib.parse import urlparse
 
-from it2lab.common import lcm_url, paths
+from it2lab.common import cli, lcm_url, paths
 from it2lab.viz import runlog
 
 TOOL = "log"
@@ -151,7 +151,7 @@ def main(argv):
         argv, exp_args = argv[:i], argv[i + 1:]
     else:
         exp_args = None
-    ap = argparse.ArgumentParser(prog="it2 log", description=__doc__.split("\n")[0])
+    ap = cli.Parser("it2 log", __doc__)
     ap.add_argument("--out", required=True, help="log file to write")
     ap.add_argument("--lcm", help="LCM URL to record")
     ap.add_argument("--seconds", type=float, help="stop after S seconds (no experiment)")

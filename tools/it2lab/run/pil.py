@@ -47,7 +47,7 @@ import sys
 import tempfile
 import time
 
-from it2lab.common import atomic, lcm_url, lcmwire, paths
+from it2lab.common import atomic, cli, lcm_url, lcmwire, paths
 # `it2 run`'s code: one way to route and resolve options.
 from it2lab.run import experiment
 
@@ -62,7 +62,7 @@ def fail(msg):
 
 
 def parse_args(argv):
-    p = argparse.ArgumentParser(prog="it2 pil", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 pil", __doc__)
     p.add_argument("--elf", required=True)
     p.add_argument("--qemu", required=True, help="QEMU command line for the board, without -kernel")
     p.add_argument("--map", required=True)
@@ -221,7 +221,7 @@ def main(argv):
     a.transport = "pil"  # the simulator over LCM, the firmware in QEMU over its UART
     signal.signal(signal.SIGTERM, experiment.on_sigterm)  # the key's directory removed
     # The board checks the parameter file itself: that is what a PIL run tests.
-    settings = experiment.resolve(a, check_params=False)
+    settings = experiment.resolve(a, check_params=False, prog="it2 pil")
     tmp = tempfile.mkdtemp(prefix="it2pil-")
     try:
         sim_out, wall = run(a, tmp)

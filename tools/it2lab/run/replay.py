@@ -10,11 +10,11 @@ listen). Ends when the log does; the exit status is lcm-logplayer's.
 import argparse
 import os
 
-from it2lab.common import lcm_url, paths
+from it2lab.common import cli, lcm_url, paths
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2 replay", description=__doc__.split("\n")[0])
+    ap = cli.Parser("it2 replay", __doc__)
     ap.add_argument("log")
     ap.add_argument("--speed", type=float, default=1.0, help="pace multiplier (default 1)")
     ap.add_argument("--lcm", default=lcm_url.DEFAULT_URL, help="URL to publish on (default %(default)s)")

@@ -30,7 +30,7 @@ import subprocess
 import time
 import zlib
 
-from it2lab.common import lcm_url, lcmwire, paths
+from it2lab.common import cli, lcm_url, lcmwire, paths
 
 SLACK_KIB = 256
 SIM_RECORD_B = 64          # per training episode, see the docstring
@@ -40,7 +40,7 @@ COUNTERS = re.compile(r"^it2nav: counters:((?: \w+=\d+)+)$", re.M)
 
 
 def parse_args(argv):
-    p = argparse.ArgumentParser(prog="it2 soak", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 soak", __doc__)
     p.add_argument("--steps", type=int, default=1000000, help="control steps, at least")
     p.add_argument("--max-steps", type=int, default=100, help="episode limit (it2sim)")
     p.add_argument("--map", default=paths.DEFAULT_MAP)

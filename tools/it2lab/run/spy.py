@@ -13,14 +13,14 @@ import argparse
 import os
 import shutil
 
-from it2lab.common import lcm_url, paths
+from it2lab.common import cli, lcm_url, paths
 
 TYPES_JAR = os.environ.get("IT2_TYPES_JAR") or os.path.join(paths.BUILD, "gen", "java",
                                                               "it2nav_types.jar")
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 spy", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 spy", __doc__)
     p.add_argument("--lcm", default=lcm_url.DEFAULT_URL, help="LCM URL (default %(default)s)")
     a, rest = p.parse_known_args(argv)
     spy = paths.native_bin("lcm-spy")

@@ -26,7 +26,7 @@ import os
 import subprocess
 import sys
 
-from it2lab.common import atomic, paths, provenance
+from it2lab.common import atomic, cli, paths, provenance
 
 MAP_SEED_BASE = 1000000
 
@@ -37,7 +37,7 @@ def fail(msg, status=1):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 curriculum", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 curriculum", __doc__)
     p.add_argument("--algo", required=True)
     p.add_argument("--seed", required=True, type=int)
     p.add_argument("--out", required=True)

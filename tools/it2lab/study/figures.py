@@ -22,7 +22,7 @@ import re
 import shutil
 import sys
 
-from it2lab.common import algos, geometry
+from it2lab.common import algos, cli, geometry
 from it2lab.common.extras import Missing, need
 from it2lab.study import stats, sweep
 
@@ -351,7 +351,7 @@ Needs the paper extra (matplotlib; `make figures` installs it).
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 figures", description=USAGE.split("\n")[0])
+    p = cli.Parser("it2 figures", USAGE)
     p.add_argument("dir", help="sweep directory")
     p.add_argument("--out", default=os.path.join("build", "figures"))
     p.add_argument("--map", default="default", help="map of Fig. 6, 7, 10 and Table 2")

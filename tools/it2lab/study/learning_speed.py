@@ -15,6 +15,7 @@ import math
 import sys
 
 from it2lab.study import stats, sweep
+from it2lab.common import cli
 
 SHOWN = (1, 2, 3, 5, 10, 20, 50, 100)
 
@@ -97,7 +98,7 @@ def draw(found, path):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 learning-speed", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 learning-speed", __doc__)
     p.add_argument("dirs", nargs="+", metavar="DIR", help="sweep directories")
     p.add_argument("--map", default=None, help="only this map (its file name without .json)")
     p.add_argument("--algo", default="", help="only these algorithms (comma-separated)")

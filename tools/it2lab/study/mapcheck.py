@@ -13,12 +13,12 @@ import os
 import subprocess
 import sys
 
-from it2lab.common import geometry, paths
+from it2lab.common import cli, geometry, paths
 from it2lab.study import planner
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 map check", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 map check", __doc__)
     p.add_argument("map", help="the map file (JSON, docs/simulator.md)")
     a = p.parse_args(argv)
     if not os.access(paths.IT2SIM_BIN, os.X_OK):

@@ -19,7 +19,7 @@ import random
 import subprocess
 import sys
 
-from it2lab.common import atomic, geometry, paths, robot
+from it2lab.common import atomic, cli, geometry, paths, robot
 from it2lab.study import planner
 
 SIM = paths.IT2SIM_BIN
@@ -119,7 +119,7 @@ def write(path, doc):
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 mapgen", description=__doc__.split("\n")[0])
+    p = cli.Parser("it2 mapgen", __doc__)
     p.add_argument("--seed", required=True, type=int)
     p.add_argument("--out", required=True, help="the map file to write (JSON)")
     p.add_argument("--width", type=float, help="metres, 4 to 40 (default: from the seed)")

@@ -22,7 +22,7 @@ import heapq
 import math
 import sys
 
-from it2lab.common import atomic, geometry
+from it2lab.common import atomic, cli, geometry
 from it2lab.common.geometry import GOAL_RADIUS, ROBOT_RADIUS, Circle, Polygon, point_segment_distance
 
 SEG_EPS = 1e-9      # m, tolerance of the exact segment checks
@@ -299,7 +299,7 @@ Exit status: 0 a path, 1 no collision-free path, 2 bad usage or map.
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 planner", description=USAGE.split("\n")[0])
+    p = cli.Parser("it2 planner", USAGE)
     p.add_argument("map")
     p.add_argument("--json", metavar="FILE", help="write the path as JSON")
     p.add_argument("--radius", type=float, default=geometry.ROBOT_RADIUS)

@@ -54,7 +54,7 @@ import time
 
 import argparse
 
-from it2lab.common import algos, atomic, geometry, paths
+from it2lab.common import algos, atomic, cli, geometry, paths
 from it2lab.study import engines, planner, stats
 
 ROOT = paths.ROOT
@@ -846,7 +846,7 @@ def ray_interpreter(argv):
 
 
 def parse_run(argv):
-    p = argparse.ArgumentParser(prog="it2 sweep", description=USAGE.split("\n")[0])
+    p = cli.Parser("it2 sweep", USAGE)
     p.add_argument("--algos", required=True, help="comma-separated: it2fnn-q,fnn-q,fnn-q81,bp-q,stream-q")
     p.add_argument("--seeds", required=True, help="1-30 or 1,3,5-7")
     p.add_argument("--maps", required=True, help="comma-separated map files")

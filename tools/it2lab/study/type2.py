@@ -27,7 +27,7 @@ import math
 import os
 import sys
 
-from it2lab.common import algos
+from it2lab.common import algos, cli
 from it2lab.common.extras import Missing, need
 from it2lab.study import stats, sweep
 
@@ -368,7 +368,7 @@ Exit status: 0 done, 2 bad usage or a directory that is not one study.
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="it2 type2", description=USAGE.split("\n")[0])
+    p = cli.Parser("it2 type2", USAGE)
     p.add_argument("dir", help="sweep directory")
     p.add_argument("--figure", default=None, metavar="FILE", help="write the figure (PNG) here")
     p.add_argument("--pairs-with", default=None, metavar="ALGO",

@@ -42,7 +42,7 @@ import shutil
 import subprocess
 import sys
 
-from it2lab.common import algos, atomic, paths, provenance
+from it2lab.common import algos, atomic, cli, paths, provenance
 from it2lab.study import stats, sweep
 
 HELD_OUT_BELOW = 1000000       # it2 curriculum's map seeds start here
@@ -56,8 +56,7 @@ class UsageError(Exception):
 
 
 def parse_args(argv):
-    p = argparse.ArgumentParser(prog="it2 zeroshot", description=__doc__.split("\n")[0],
-                                allow_abbrev=False)
+    p = cli.Parser("it2 zeroshot", __doc__, allow_abbrev=False)
     p.add_argument("--algo", required=True, choices=algos.ORDER)
     p.add_argument("--seeds", required=True, help="training seeds, 1-4 or 1,3 (0..999)")
     p.add_argument("--out", required=True)

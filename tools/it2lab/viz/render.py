@@ -16,7 +16,7 @@ import json
 import os
 import sys
 
-from it2lab.common import paths
+from it2lab.common import cli, paths
 from it2lab.common.extras import Missing, need
 
 try:
@@ -175,7 +175,7 @@ def render_gif(run, m, ep, out, frames, fps, size, origin="centre"):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2 render", description=__doc__.split("\n")[0])
+    ap = cli.Parser("it2 render", __doc__)
     ap.add_argument("log")
     ap.add_argument("--map", help="map file (default: from LOG.json)")
     ap.add_argument("--out", required=True, help="PNG of all the paths")

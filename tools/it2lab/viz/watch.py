@@ -26,7 +26,7 @@ import tkinter as tk
 import lcm
 from it2nav import episode_event_t, robot_pose_t, sensor_frame_t
 
-from it2lab.common import lcm_url, lcmwire, paths
+from it2lab.common import cli, lcm_url, lcmwire, paths
 from it2lab.viz import palette as P
 from it2lab.viz import world
 from it2lab.viz.runlog import OUTCOMES
@@ -312,7 +312,7 @@ class Watch:
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="it2 watch", description=__doc__.split("\n")[0])
+    ap = cli.Parser("it2 watch", __doc__)
     ap.add_argument("--map", default=paths.DEFAULT_MAP,
                     help="map file of the run (default maps/default.json)")
     ap.add_argument("--lcm", default=lcm_url.DEFAULT_URL, help="LCM URL (default %(default)s)")
