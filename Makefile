@@ -164,7 +164,8 @@ clean: ## remove build/
 #   bench  `make bench` (uses sim-bench)
 #   fuzz   `make fuzz`, the libFuzzer targets; their smoke runs in the tiers
 #   asan   `make test-asan`, the unit and SIL tiers under ASan and UBSan
-MK_FRAGMENTS := version lcm cli host sim inproc env net mcu consts paper viz gym viewers drl run bench fuzz asan soak lint
+#   docs   the docs check: commands, files and figures of README.md and docs/
+MK_FRAGMENTS := version lcm cli host sim inproc env net mcu consts paper viz gym viewers drl run bench fuzz asan soak lint docs
 include $(MK_FRAGMENTS:%=mk/%.mk)
 # A new fragment goes in the list above, in its place: never left out.
 MK_UNLISTED := $(filter-out $(MK_FRAGMENTS:%=mk/%.mk),$(wildcard mk/*.mk))
