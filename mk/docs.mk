@@ -8,6 +8,8 @@ DOCS_RUNNER := $(HOST)/tests/docs-tests
 DOCS_SRCS   := tests/docs/check_docs.py tests/lib/cmocka_runner.py
 
 TESTS_SIL += $(DOCS_RUNNER)
+# Sanitizers change nothing the docs say, and the docs name build/host/.
+ASAN_SKIP += $(DOCS_RUNNER)
 
 $(DOCS_RUNNER): $(DOCS_SRCS) $(LCM_STAMP)
 	@mkdir -p $(@D)
