@@ -6,15 +6,25 @@
 # Variables for other fragments:
 #   IT2         build/venv/bin/it2
 #   IT2_STAMP   order after this to have it2lab, its base and IT2_EXTRAS
-#   IT2_EXTRAS  the extras the tests use (viz, paper, gym, mcap); ray,
+#   IT2_EXTRAS  the extras the tests use (viz, paper, gym, mcap, test); ray,
 #               bench and drl have targets of their own (make ray,
 #               make bench-py, make drl)
 #   IT2_PIP     pip of the venv, quiet
+#   PYTEST      pytest of the venv on tests/pytest.ini, JUnit XML to
+#               $JUNIT_XML when scripts/run-tests sets it: a suite's
+#               wrapper adds its paths and options, then "$@" (-k WORDS)
+#   TEXT_JUNIT  tests/lib/text-junit: CMocka's text lines to JUnit XML
 
 IT2        := $(VENV)/bin/it2
-IT2_EXTRAS := viz,paper,gym,mcap
+IT2_EXTRAS := viz,paper,gym,mcap,test
 IT2_STAMP  := $(VENV)/.it2.stamp
 IT2_PIP    := $(VENV_PY) -m pip install -q --disable-pip-version-check --no-input
+# TEXT_JUNIT runs a test program that reports in CMocka's text lines (the
+# QEMU images, the shell checks) and writes its cases as JUnit XML.
+TEXT_JUNIT := $(abspath tests/lib/text-junit)
+# The wrappers are /bin/sh scripts: $$ is one $ in them.
+PYTEST_ARGS = -c $(abspath tests/pytest.ini) $${JUNIT_XML:+"--junitxml=$$JUNIT_XML"}
+PYTEST     = $(abspath $(VENV_PY)) -m pytest $(PYTEST_ARGS)
 
 # The generated LCM types (lcm-gen --python, under build/) are found through
 # a path file in the venv's site-packages, not sys.path inserts in every
