@@ -5,7 +5,7 @@
 # every fragment whose programs the docs name (it runs their --help).
 
 DOCS_RUNNER := $(HOST)/tests/docs-tests
-DOCS_SRCS   := tests/docs/check_docs.py tests/lib/cmocka_runner.py
+DOCS_SRCS   := tests/docs/check_docs.py tests/docs/conftest.py
 
 TESTS_SIL += $(DOCS_RUNNER)
 # Sanitizers change nothing the docs say, and the docs name build/host/.
@@ -14,5 +14,5 @@ ASAN_SKIP += $(DOCS_RUNNER)
 $(DOCS_RUNNER): $(DOCS_SRCS) $(IT2_STAMP) $(LCM_PY_STAMP)
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
-	  'cd $(abspath .) && exec $(abspath $(VENV_PY)) tests/docs/check_docs.py "$$@"' > $@
+	  'cd $(abspath .) && exec $(PYTEST) tests/docs/check_docs.py "$$@"' > $@
 	@chmod +x $@

@@ -19,5 +19,5 @@ $(GYM_RUNNER): $(GYM_SRCS) $(GYM_STAMP) $(ENV_LIB) $(SIM) $(HOST)/it2nav $(VIZ_R
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
 	  'IT2_BUILD=$(abspath $(HOST)) IT2_LCM_PY=$(abspath $(LCM_PY_DIR)) \' \
-	  '  exec $(abspath $(VENV_PY)) $(abspath tests/gym/run_gym.py) "$$@"' > $@
+	  '  exec $(PYTEST) -n 2 $(abspath tests/gym/run_gym.py) "$$@"' > $@
 	@chmod +x $@

@@ -79,15 +79,15 @@ $(RAY_STAMP): tools/pyproject.toml $(IT2_STAMP)
 	  { echo "error: paper.mk: ray not importable after pip install" >&2; exit 1; }
 	@touch $@
 
-# The smoke suite as one executable for scripts/run-tests (CMocka-like lines).
+# The smoke suite (pytest) as one executable for scripts/run-tests.
 $(PAPER_TEST): $(PAPER_SRCS) $(SIM) $(HOST)/it2nav $(HOST)/it2inproc $(PAPER_PY_STAMP) $(RAY_STAMP) | lcm-net
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
-	  'exec $(abspath $(VENV_PY)) $(abspath tests/paper/run_paper_tests.py) "$$@"' > $@
+	  'exec $(PYTEST) $(abspath tests/paper/run_paper_tests.py) "$$@"' > $@
 	@chmod +x $@
 
 $(TYPE2_TEST): $(TYPE2_SRCS) $(PAPER_PY_STAMP)
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
-	  'exec $(abspath $(VENV_PY)) $(abspath tests/paper/run_type2_tests.py) "$$@"' > $@
+	  'exec $(PYTEST) $(abspath tests/paper/run_type2_tests.py) "$$@"' > $@
 	@chmod +x $@

@@ -41,13 +41,13 @@ $(SIM): $(SIM_PROG_SRCS:%.cpp=$(HOST)/obj/%.o) $(SIM_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $^ -o $@ $(SIM_LIBS)
 
-# The SIL suite as one executable for scripts/run-tests (it prints CMocka-like
-# summary lines, so each case counts). Paths are baked in at build time.
+# The SIL suite (pytest, four workers) as one executable for
+# scripts/run-tests. Paths are baked in at build time.
 $(SIL_RUNNER): $(SIL_SRCS) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) $(IT2_STAMP) | lcm-net
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
 	  'IT2SIM=$(abspath $(SIM)) IT2NAV_BIN=$(abspath $(HOST)/it2nav) PYTHONPATH=$(abspath $(LCM_PY_DIR)) \' \
-	  '  exec $(abspath $(VENV_PY)) $(abspath tests/sil/run_sil.py) "$$@"' > $@
+	  '  exec $(PYTEST) -n 4 $(abspath tests/sil) "$$@"' > $@
 	@chmod +x $@
 
 sim-bench: $(SIM) $(LCM_PY_STAMP) $(IT2_STAMP) lcm-net ## steps/s of it2sim against a trivial responder

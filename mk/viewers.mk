@@ -32,5 +32,5 @@ $(VIEWERS_RUNNER): $(VIEWERS_SRCS) $(VIEWERS_STAMP) $(SIM) $(HOST)/it2nav $(VIZ_
 	@mkdir -p $(@D)
 	@printf '%s\n' '#!/bin/sh' \
 	  'IT2_BUILD=$(abspath $(HOST)) IT2_LCM_PY=$(abspath $(LCM_PY_DIR)) \' \
-	  '  exec $(abspath $(VENV_PY)) $(abspath tests/viewers/run_viewers.py) "$$@"' > $@
+	  '  exec $(PYTEST) $(abspath tests/viewers/run_viewers.py) "$$@"' > $@
 	@chmod +x $@

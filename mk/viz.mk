@@ -61,8 +61,7 @@ render: ## PNG of the paths and GIF of the eval episode of LOG=, beside it
 	@$(VIZ_ENV) $(IT2) render $(LOG) $(if $(filter command line,$(origin MAP)),--map $(MAP)) \
 	  --out $(basename $(LOG)).png --gif $(basename $(LOG)).gif
 
-# The viz suite as one executable for scripts/run-tests (CMocka-like summary
-# lines, one per case). What needs a package that may fail to install (the
+# The viz suite (pytest) as one executable for scripts/run-tests. What needs a package that may fail to install (the
 # PyPI ones, a JDK for the types jar) is only tried here: without it the
 # runner still runs, and the cases that need it fail saying what is missing,
 # while the rest of `make test` goes on.
@@ -81,5 +80,5 @@ $(VIZ_RUNNER): $(VIZ_TEST_SRC) tools/pyproject.toml $(LCM_PY_STAMP) $(IT2_STAMP)
 	@printf '%s\n' '#!/bin/sh' \
 	  'IT2_VENV=$(abspath $(VENV)) \' \
 	  'IT2_TYPES_JAR=$(abspath $(LCM_TYPES_JAR)) IT2_BUILD=$(abspath $(HOST)) \' \
-	  '  exec $(abspath $(VENV_PY)) $(abspath tests/viz/run_viz.py) "$$@"' > $@
+	  '  exec $(PYTEST) $(abspath tests/viz/run_viz.py) "$$@"' > $@
 	@chmod +x $@

@@ -1,7 +1,7 @@
 """One source of truth: every consumer of the robot's constants against
 hal.h's robot block, as it2lab.common.robot reads it.
 
-  check_consts.py --fw FW_PROBE --sim SIM_PROBE [SUBSTRING...]
+  pytest tests/consts/check_consts.py --fw FW_PROBE --sim SIM_PROBE [-k WORDS]
 
 FW_PROBE (tests/consts/fw_consts.c) prints what the firmware sees, compiled
 as the firmware is; SIM_PROBE (tests/consts/sim_consts.cpp) what the
@@ -10,27 +10,33 @@ Python consumers (it2lab.common.geometry, it2lab.study, it2lab.viz,
 it2 mcu bridge, tests/sil/silkit.py) are imported and compared. Exact
 equality throughout: the probes print doubles with 17 digits, floats in %a hex.
 Needs the venv (it2lab, lcm and the generated types: silkit and the
-bridge import them). Prints CMocka-like lines so scripts/run-tests counts
-each case.
+bridge import them).
 """
-import importlib
+import importlib.util
 import math
 import os
 import re
 import struct
 import subprocess
-import sys
 import tempfile
+
+import pytest
+
+from it2lab.common import geometry, robot
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-import cmocka_runner  # noqa: E402
-from it2lab.common import geometry, robot  # noqa: E402
-
-CASES = []
+ARGS = {}
 PROBES = {}
-case = cmocka_runner.collector(CASES)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _args(pytestconfig):
+    """The probes' paths, from the options (conftest.py beside this file)."""
+    for key, opt in (("fw", "--fw"), ("sim", "--sim")):
+        ARGS[key] = pytestconfig.getoption(opt)
+    if not all(ARGS.values()):
+        pytest.fail("usage: check_consts.py --fw FW_PROBE --sim SIM_PROBE", pytrace=False)
 
 
 def f32(x):
@@ -60,7 +66,6 @@ def same(what, got, want):
 
 # --- the one definition itself -------------------------------------------
 
-@case
 def test_the_robot_block_of_hal_h_holds_every_constant_once():
     same("the names of the block", sorted(robot.VALUES), sorted(robot.FIELDS))
     for name, kind in robot.FIELDS.items():
@@ -97,13 +102,11 @@ def current_block():
     return text[b + 1:e]
 
 
-@case
 def test_the_parser_reads_an_unchanged_block_as_the_module_does():
     got, _, _ = parse_block(current_block())
     same("the block reparsed", got, robot.VALUES)
 
 
-@case
 def test_the_parser_refuses_anything_unexpected_naming_the_file_and_line():
     block = current_block()
     lines = block.split("\n")
@@ -140,7 +143,6 @@ def test_the_parser_refuses_anything_unexpected_naming_the_file_and_line():
 
 # --- C and C++ ------------------------------------------------------------
 
-@case
 def test_the_firmware_sees_the_robot_block():
     fw = probe("fw")
     for name, want in robot.VALUES.items():
@@ -156,7 +158,6 @@ def test_the_firmware_sees_the_robot_block():
     assert not fw, "the firmware probe prints names this test does not check: %s" % sorted(fw)
 
 
-@case
 def test_the_simulator_sees_the_robot_block():
     sim = dict(probe("sim"))
     same("it2sim's Robot::kRadius", float(sim.pop("Robot::kRadius")), robot.ROBOT_RADIUS_M)
@@ -181,7 +182,6 @@ def same_beams(what, fn):
         same("%s(%d)" % (what, i), fn(i), robot.beam_angle(i))
 
 
-@case
 def test_the_geometry_module_uses_the_robot_block():
     same("geometry.ROBOT_RADIUS", geometry.ROBOT_RADIUS, robot.ROBOT_RADIUS_M)
     same("geometry.GOAL_RADIUS", geometry.GOAL_RADIUS, robot.GOAL_RADIUS_M)
@@ -196,7 +196,6 @@ def test_the_geometry_module_uses_the_robot_block():
          ends[robot.BEAMS // 2][0], 1.0)
 
 
-@case
 def test_the_paper_tools_use_the_robot_block():
     from it2lab.study import planner, sweep
     same("geometry.ROBOT_RADIUS", geometry.ROBOT_RADIUS, robot.ROBOT_RADIUS_M)
@@ -207,7 +206,6 @@ def test_the_paper_tools_use_the_robot_block():
     same("planner.plan's default radii", defaults, (robot.ROBOT_RADIUS_M, robot.GOAL_RADIUS_M))
 
 
-@case
 def test_the_viewers_use_the_robot_block():
     from it2lab.viz import world
     same("viz.world.RADIUS", world.RADIUS, robot.ROBOT_RADIUS_M)
@@ -219,10 +217,11 @@ def test_the_viewers_use_the_robot_block():
         "tools/it2lab/viz/world.py keeps its own beam or box geometry"
 
 
-@case
 def test_the_sil_kit_uses_the_robot_block():
-    sys.path.insert(0, os.path.join(ROOT, "tests", "sil"))
-    import silkit
+    spec = importlib.util.spec_from_file_location("silkit", os.path.join(ROOT, "tests", "sil",
+                                                                         "silkit.py"))
+    silkit = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(silkit)
     same("silkit.RADIUS", silkit.RADIUS, robot.ROBOT_RADIUS_M)
     same("silkit.WHEEL_BASE", silkit.WHEEL_BASE, robot.WHEEL_BASE_M)
     same("silkit.DT", silkit.DT, robot.DT_S)
@@ -236,7 +235,6 @@ def test_the_sil_kit_uses_the_robot_block():
     same("silkit.wheels' track", right - left, robot.WHEEL_BASE_M)
 
 
-@case
 def test_the_pil_bridge_frames_carry_the_robot_blocks_beams_and_actions():
     bridge = importlib.import_module("it2lab.mcu.bridge")
     same("the bridge's FRAME payload bytes", bridge.FRAME_FMT.size, 8 + 3 * 4 + 4 * robot.BEAMS + 3 * 4 + 5)
@@ -244,7 +242,6 @@ def test_the_pil_bridge_frames_carry_the_robot_blocks_beams_and_actions():
          8 + 4 + 2 * 4 + 4 + 4 * robot.ACTIONS + 4 + 4)
 
 
-@case
 def test_the_lcm_types_carry_the_robot_blocks_beams_and_actions():
     # hal/lcmtypes/*.lcm cannot include hal.h: their array sizes are checked here
     from it2nav import motor_command_t, sensor_frame_t
@@ -273,7 +270,6 @@ def python_sources():
                             yield path
 
 
-@case
 def test_no_python_source_keeps_a_copy_of_a_robot_constant():
     found = []
     for path in python_sources():
@@ -283,21 +279,3 @@ def test_no_python_source_keeps_a_copy_of_a_robot_constant():
                     found.append("%s:%d: %s" % (os.path.relpath(path, ROOT), n, line.strip()))
     assert not found, "copies of hal.h's robot constants (import it2lab.common.robot):\n  " + \
         "\n  ".join(found)
-
-
-ARGS = {}
-
-
-def main(argv):
-    while argv[:1] in (["--fw"], ["--sim"]):
-        ARGS[argv[0][2:]] = argv[1]
-        argv = argv[2:]
-    missing = [k for k in ("fw", "sim") if k not in ARGS]
-    if missing:
-        print("usage: check_consts.py --fw FW_PROBE --sim SIM_PROBE [SUBSTRING...]", file=sys.stderr)
-        return 2
-    return cmocka_runner.main(CASES, argv)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -8,31 +8,36 @@ fixed vectors (hal/lcmtypes/sensor_frame_t.lcm defines the bytes):
 
 without a key (--insecure) the tag is 8 zero bytes.
 
-  check_tags.py --c C_PROBE --sim SIM_PROBE [SUBSTRING...]
+  pytest tests/consts/check_tags.py --c C_PROBE --sim SIM_PROBE [-k WORDS]
 
 C_PROBE (tests/consts/tag_probe.c) is linked with hal/host's objects,
 SIM_PROBE (tests/consts/tag_probe_sim.cpp) with the simulator's. Needs the
-generated LCM types on PYTHONPATH. Prints CMocka-like lines so
-scripts/run-tests counts each case.
+generated LCM types on PYTHONPATH.
 """
 import hashlib
 import hmac
 import os
 import struct
 import subprocess
-import sys
 import zlib
+
+import pytest
+from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t
+
+from it2lab.common import lcmwire
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-import cmocka_runner  # noqa: E402
-from it2lab.common import lcmwire  # noqa: E402
-from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t  # noqa: E402
-
-CASES = []
 ARGS = {}
-case = cmocka_runner.collector(CASES)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _args(pytestconfig):
+    """The probes' paths, from the options (conftest.py beside this file)."""
+    for key, opt in (("c", "--c"), ("sim", "--sim")):
+        ARGS[key] = pytestconfig.getoption(opt)
+    if not all(ARGS.values()):
+        pytest.fail("usage: check_tags.py --c C_PROBE --sim SIM_PROBE", pytrace=False)
 
 KEYS = [bytes(range(32)), b"\xff" * 32, bytes(32), hashlib.sha256(b"it2nav").digest()]
 
@@ -90,7 +95,6 @@ def check(got, vecs, who):
             who, name, k.hex()[:8] if k else "-", g[-12:].hex(), want[-12:].hex())
 
 
-@case
 def test_the_reference_is_pinned_on_a_known_vector():
     # Key 00..1f, message 00..27: the tag is the first 8 bytes of
     # `openssl dgst -sha256 -mac HMAC -macopt hexkey:000102..1f` of bytes
@@ -100,19 +104,16 @@ def test_the_reference_is_pinned_on_a_known_vector():
     assert got[28:].hex() == "b1c705e7f6b9ed41" "153edb3e", got[28:].hex()
 
 
-@case
 def test_hal_host_seals_as_pythons_hmac():
     vecs = vectors()
     check(probe(ARGS["c"], vecs), vecs, "hal/host")
 
 
-@case
 def test_the_simulators_link_seals_as_pythons_hmac():
     vecs = vectors()
     check(probe(ARGS["sim"], vecs), vecs, "sim/link.cpp")
 
 
-@case
 def test_lcmwire_seals_as_pythons_hmac():
     vecs = vectors()
     check([lcmwire.reseal(d, k) for k, _, d in vecs], vecs, "lcmwire.reseal")
@@ -121,23 +122,8 @@ def test_lcmwire_seals_as_pythons_hmac():
         assert lcmwire.crc_ok(reference(k, data)), name
 
 
-@case
 def test_a_tag_checks_only_under_its_own_key():
     for name, data in messages():
         sealed = reference(KEYS[0], data)
         assert lcmwire.tag_ok(KEYS[0], sealed), name
         assert not any(lcmwire.tag_ok(k, sealed) for k in KEYS[1:]), name
-
-
-def main(argv):
-    while argv[:1] in (["--c"], ["--sim"]):
-        ARGS[argv[0][2:]] = argv[1]
-        argv = argv[2:]
-    if set(ARGS) != {"c", "sim"}:
-        print("usage: check_tags.py --c C_PROBE --sim SIM_PROBE [SUBSTRING...]", file=sys.stderr)
-        return 2
-    return cmocka_runner.main(CASES, argv)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -12,10 +12,9 @@
              its row links to
   words      docs/*.md total under 30,000 words, docs/results.md under 8,000
 
-Prints CMocka-like summary lines, one case per check, so tools/run-tests
-counts each; a failure names the document, the line and the problem, one
-line each.
-Usage: check_docs.py [--it2 PATH] [--root DIR] [SUBSTRING...]
+A pytest suite, one case per check; a failure names the document, the
+line and the problem, one line each.
+Usage: pytest tests/docs/check_docs.py [--it2 PATH] [--root DIR] [-k WORDS]
   --it2 PATH  the `it2` command to ask for --help (default build/venv/bin/it2)
   --root DIR  the repository (default: two levels above this file)
 """
@@ -24,13 +23,11 @@ import os
 import re
 import shlex
 import subprocess
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
-import cmocka_runner  # noqa: E402
+import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-IT2 = None   # set in main: the it2 command, relative to ROOT unless absolute
+IT2 = None   # set by _args: the it2 command, relative to ROOT unless absolute
 
 TOTAL_WORDS_MAX = 30000
 RESULTS_WORDS_MAX = 8000
@@ -39,8 +36,14 @@ REPO_DIRS = ("maps", "docs", "tools", "firmware", "hal", "sim", "tests", "env", 
 PLACEHOLDER = re.compile(r"[A-Z]{2,}|<|>|\.\.\.|\$|\*\*")
 HELP_TIMEOUT_S = 60
 
-CASES = []
-case = cmocka_runner.collector(CASES)
+
+@pytest.fixture(scope="module", autouse=True)
+def _args(pytestconfig):
+    """--it2 and --root (conftest.py beside this file)."""
+    global IT2, ROOT
+    IT2 = pytestconfig.getoption("--it2")
+    if pytestconfig.getoption("--root"):
+        ROOT = os.path.abspath(pytestconfig.getoption("--root"))
 
 
 class Doc:
@@ -226,7 +229,6 @@ def check_command(text, cache):
     return ("`%s --help`: %s" % (" ".join(argv), err)) if err else None
 
 
-@case
 def test_every_command_shown_in_the_docs_exists():
     cache = {}
     problems = []
@@ -265,7 +267,6 @@ def path_exists(rel):
     return os.path.exists(full)
 
 
-@case
 def test_every_repository_file_the_docs_name_exists():
     problems = []
     for doc in docs():
@@ -343,7 +344,6 @@ def results_table(readme):
     return rows
 
 
-@case
 def test_every_figure_of_the_readme_table_is_in_the_section_it_links():
     readme = Doc(os.path.join(ROOT, "README.md"))
     rows = results_table(readme)
@@ -375,7 +375,6 @@ def test_every_figure_of_the_readme_table_is_in_the_section_it_links():
 
 # --- words ----------------------------------------------------------------
 
-@case
 def test_the_docs_stay_within_their_word_counts():
     counts = {d.name: sum(len(line.split()) for line in d.lines)
               for d in docs() if d.name.startswith("docs" + os.sep)}
@@ -391,27 +390,3 @@ def test_the_docs_stay_within_their_word_counts():
     if results >= RESULTS_WORDS_MAX:
         problems.append("docs/results.md: %d words, over %d" % (results, RESULTS_WORDS_MAX))
     report(problems, "word limits exceeded")
-
-
-def main(argv):
-    global IT2, ROOT
-    IT2 = os.path.join("build", "venv", "bin", "it2")
-    rest = []
-    it = iter(argv)
-    for a in it:
-        if a in ("--it2", "--root"):
-            v = next(it, None)
-            if v is None:
-                print("error: check_docs.py: %s needs a value" % a, file=sys.stderr)
-                return 2
-            if a == "--it2":
-                IT2 = v
-            else:
-                ROOT = os.path.abspath(v)
-        else:
-            rest.append(a)
-    return cmocka_runner.main(CASES, rest)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -2,28 +2,22 @@
 own checker, determinism, the vector, and the firmware's reward along an
 episode the firmware drove over LCM.
 
-Prints CMocka-like summary lines so scripts/run-tests counts each case.
-Usage: run_gym.py [-j N] [SUBSTRING...]
+A pytest suite (build/host/tests/gym-tests, two workers).
 """
 import os
 import subprocess
 import sys
 import tempfile
 
+import gymnasium
 import numpy as np
+from gymnasium.utils.env_checker import check_env
+
+import it2lab.gym as it2gym
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-import cmocka_runner  # noqa: E402
-import gymnasium  # noqa: E402
-from gymnasium.utils.env_checker import check_env  # noqa: E402
-
-import it2lab.gym as it2gym  # noqa: E402
-
 MAPS = os.path.join(ROOT, "maps")
-CASES = []
-case = cmocka_runner.collector(CASES)
 
 
 def rollout(env, seed, actions):
@@ -41,14 +35,12 @@ def rollout(env, seed, actions):
 
 # --- the API -------------------------------------------------------------
 
-@case
 def test_gymnasium_check_env_passes():
     env = gymnasium.make("It2Nav-v0", map=os.path.join(MAPS, "cluttered.json"), noise=0.05)
     check_env(env.unwrapped, skip_render_check=True)
     env.close()
 
 
-@case
 def test_spaces_are_the_17_readings_and_the_five_actions():
     env = gymnasium.make("It2Nav-v0")
     assert env.observation_space.shape == (17,) and env.observation_space.dtype == np.float32
@@ -60,7 +52,6 @@ def test_spaces_are_the_17_readings_and_the_five_actions():
     env.close()
 
 
-@case
 def test_the_same_seed_and_actions_give_the_same_observations_bit_for_bit():
     rng = np.random.default_rng(5)
     actions = rng.integers(0, 5, size=400)
@@ -75,7 +66,6 @@ def test_the_same_seed_and_actions_give_the_same_observations_bit_for_bit():
     assert od.tobytes() == oa.tobytes()
 
 
-@case
 def test_a_collision_terminates_and_the_step_limit_truncates():
     env = gymnasium.make("It2Nav-v0", shield_margin=0.0, max_steps=2000)
     env.reset(seed=1)
@@ -92,7 +82,6 @@ def test_a_collision_terminates_and_the_step_limit_truncates():
     assert trunc and not term and info["step"] == 30
 
 
-@case
 def test_the_shield_replaces_an_action_that_would_hit_and_says_so():
     env = gymnasium.make("It2Nav-v0")
     env.reset(seed=1)
@@ -106,7 +95,6 @@ def test_the_shield_replaces_an_action_that_would_hit_and_says_so():
     assert not (term and r < 0.0), "the shield let a collision through"
 
 
-@case
 def test_a_bad_option_or_action_is_refused_with_one_line():
     try:
         gymnasium.make("It2Nav-v0", map=os.path.join(MAPS, "missing.json"))
@@ -127,7 +115,6 @@ def test_a_bad_option_or_action_is_refused_with_one_line():
         assert "out of 0..4" in str(e), e
 
 
-@case
 def test_the_vector_steps_each_env_as_the_single_env_does():
     n, steps = 6, 300
     rng = np.random.default_rng(3)
@@ -154,7 +141,6 @@ def test_the_vector_steps_each_env_as_the_single_env_does():
     vec.close()
 
 
-@case
 def test_the_vector_resets_an_ended_env_on_the_next_step():
     vec = it2gym.It2NavVectorEnv(num_envs=2, threads=1, shield_margin=0.0)
     start, _ = vec.reset(seed=1)
@@ -195,7 +181,6 @@ def firmware_episode(seed, log):
     return episode, commands
 
 
-@case
 def test_the_reward_is_the_firmwares_along_an_episode_the_firmware_drove():
     seed = 3
     with tempfile.TemporaryDirectory() as tmp:
@@ -214,11 +199,3 @@ def test_the_reward_is_the_firmwares_along_an_episode_the_firmware_drove():
         assert obs[15] == np.float32(f.goal_dist_m) and obs[16] == np.float32(f.goal_angle_rad)
         assert term == bool(f.collision or f.goal_reached)
     assert term or trunc, "the firmware's episode ended, the environment's did not"
-
-
-def main(argv):
-    return cmocka_runner.main(CASES, argv, jobs=2)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

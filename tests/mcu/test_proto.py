@@ -1,6 +1,6 @@
 """it2 mcu bridge against hal/mcu/mcu_proto.c, byte for byte.
 
-  test_proto.py --vectors PROTO_VECTORS [SUBSTRING...]
+  pytest tests/mcu/test_proto.py --vectors PROTO_VECTORS [-k WORDS]
 
 PROTO_VECTORS (tests/mcu/proto_vectors.c, built for the host) prints sample
 HELLO, FRAME, PARAMS, PARAMS_ACK, READY, COMMAND, stop COMMAND and BYE
@@ -12,29 +12,30 @@ same bytes from those values. The bridge's layouts and ids are
 it2lab.mcu.uart's (hal/mcu/proto/uart.msg); tests/mcu/test_uart.py checks
 that codec and the error codes on their own. it2 mcu bridge is imported as a module (importlib), its
 main not run. Needs the venv's lcm and the generated types on PYTHONPATH.
-Prints CMocka-like lines so scripts/run-tests counts each case.
 """
 import importlib
 import os
 import struct
 import subprocess
-import sys
+
+import pytest
+from it2nav import sensor_frame_t
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-import cmocka_runner  # noqa: E402
-from it2nav import sensor_frame_t  # noqa: E402
-
-CASES = []
 VECTORS = {}     # name -> (wire bytes, {field: value})
 ORDER = []       # names in the order printed
 ARGS = {}
-case = cmocka_runner.collector(CASES)
+BRIDGE = importlib.import_module("it2lab.mcu.bridge")
 
 
-def load_bridge():
-    return importlib.import_module("it2lab.mcu.bridge")
+@pytest.fixture(scope="module", autouse=True)
+def _args(pytestconfig):
+    """The vectors' program, from the options (conftest.py beside this file)."""
+    for key, opt in (("vectors", "--vectors"),):
+        ARGS[key] = pytestconfig.getoption(opt)
+    if not all(ARGS.values()):
+        pytest.fail("usage: test_proto.py --vectors PROTO_VECTORS", pytrace=False)
 
 
 def value(text):
@@ -97,7 +98,6 @@ def encoded(name, kind, payload):
         name, got.hex(), wire.hex())
 
 
-@case
 def test_hello_the_bridge_reads_and_writes_the_firmwares_bytes():
     _, want = vectors()["HELLO"]
     version, rx_max = BRIDGE.hello_fields(received("HELLO", BRIDGE.HELLO))
@@ -125,17 +125,14 @@ def check_frame(name):
     encoded(name, BRIDGE.FRAME, BRIDGE.frame_payload(m))
 
 
-@case
 def test_frame_the_bridge_writes_the_firmwares_bytes_and_reads_them_back():
     check_frame("FRAME")
 
 
-@case
 def test_frame_with_every_field_apart_keeps_every_field_in_its_place():
     check_frame("FRAME_FIELDS")
 
 
-@case
 def test_params_the_bridge_writes_the_firmwares_bytes():
     _, want = vectors()["PARAMS"]
     payload = BRIDGE.params_piece(want["total"], want["off"], bytes(want["data"]))
@@ -143,7 +140,6 @@ def test_params_the_bridge_writes_the_firmwares_bytes():
     encoded("PARAMS", BRIDGE.PARAMS, payload)
 
 
-@case
 def test_params_ack_the_bridge_reads_and_writes_the_firmwares_bytes():
     _, want = vectors()["PARAMS_ACK"]
     result, taken = BRIDGE.ack_fields(received("PARAMS_ACK", BRIDGE.PARAMS_ACK))
@@ -152,7 +148,6 @@ def test_params_ack_the_bridge_reads_and_writes_the_firmwares_bytes():
     encoded("PARAMS_ACK", BRIDGE.PARAMS_ACK, BRIDGE.ACK_FMT.pack(want["result"], want["taken"]))
 
 
-@case
 def test_ready_the_bridge_reads_and_writes_the_firmwares_bytes():
     _, want = vectors()["READY"]
     result, params = BRIDGE.ready_fields(received("READY", BRIDGE.READY))
@@ -174,17 +169,14 @@ def check_command(name):
         *want["q"], want["reward"], want["errors"]))
 
 
-@case
 def test_command_the_bridge_reads_and_writes_the_firmwares_bytes():
     check_command("COMMAND")
 
 
-@case
 def test_stop_command_the_bridge_reads_and_writes_the_firmwares_bytes():
     check_command("STOP")
 
 
-@case
 def test_bye_the_bridge_reads_and_writes_the_firmwares_bytes():
     _, want = vectors()["BYE"]
     got = BRIDGE.bye_report(received("BYE", BRIDGE.BYE))
@@ -195,7 +187,6 @@ def test_bye_the_bridge_reads_and_writes_the_firmwares_bytes():
                                                  *[want[k] for k in BRIDGE.BYE_FIELDS]))
 
 
-@case
 def test_the_bridge_reads_the_whole_stream_in_order_byte_by_byte():
     v = vectors()
     stream = b"".join(v[n][0] for n in ORDER)
@@ -207,22 +198,7 @@ def test_the_bridge_reads_the_whole_stream_in_order_byte_by_byte():
     same("frames read", [g[1] for g in got], [v[n][0][4:-4] for n in ORDER])
 
 
-@case
 def test_the_bridge_speaks_the_firmwares_protocol_version():
     _, want = vectors()["HELLO"]
     same("PROTO_VERSION of it2 mcu bridge (MCU_PROTO_VERSION in hal/mcu/mcu_proto.h)",
          BRIDGE.PROTO_VERSION, want["version"])
-
-
-def main(argv):
-    global BRIDGE
-    if argv[:1] != ["--vectors"] or len(argv) < 2:
-        print("usage: test_proto.py --vectors PROTO_VECTORS [SUBSTRING...]", file=sys.stderr)
-        return 2
-    ARGS["vectors"] = argv[1]
-    BRIDGE = load_bridge()
-    return cmocka_runner.main(CASES, argv[2:])
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

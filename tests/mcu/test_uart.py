@@ -2,7 +2,7 @@
 and the Python sides have it, and the firmware's error codes as Python
 reads them.
 
-  test_uart.py --vectors PROTO_VECTORS --cc CC [SUBSTRING...]
+  pytest tests/mcu/test_uart.py --vectors PROTO_VECTORS --cc CC [-k WORDS]
 
 PROTO_VECTORS (tests/mcu/proto_vectors.c, built for the host) prints
 sample messages as the firmware's code puts them on the wire, with the
@@ -11,8 +11,8 @@ Python codec (tools/it2lab/mcu/uart.py) reads the C bytes back to those
 values, and builds the same bytes from them. CC compiles what the schema
 generates (scripts/uartgen.py) against the firmware's headers: a schema
 and a struct that disagree must not build; and probes of it2_err.h, for
-tools/it2lab/mcu/errors.py. Prints CMocka-like lines so scripts/run-tests
-counts each case.
+tools/it2lab/mcu/errors.py. Runs in any Python 3 with pytest, without
+the venv (PYTHONPATH=tools).
 """
 import os
 import shlex
@@ -21,16 +21,23 @@ import subprocess
 import sys
 import tempfile
 
+import pytest
+
+from it2lab.mcu import errors, uart  # PYTHONPATH=tools
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-import cmocka_runner  # noqa: E402
-from it2lab.mcu import errors, uart  # noqa: E402  (PYTHONPATH=tools)
-
-CASES = []
 ARGS = {}
 VECTORS = []     # (line name, wire bytes, {field: text})
-case = cmocka_runner.collector(CASES)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _args(pytestconfig):
+    """The vectors' program and the C compiler, from the options (conftest.py beside this file)."""
+    for key, opt in (("vectors", "--vectors"), ("cc", "--cc")):
+        ARGS[key] = pytestconfig.getoption(opt)
+    if not all(ARGS.values()):
+        pytest.fail("usage: test_uart.py --vectors PROTO_VECTORS --cc CC", pytrace=False)
 
 
 def value(text):
@@ -109,11 +116,12 @@ def message_case(msg):
     return fn
 
 
+# One case per message, under its own name (pytest collects the module's names).
 for _m in uart.MESSAGES.values():
-    case(message_case(_m))
+    _case = message_case(_m)
+    globals()[_case.__name__] = _case
 
 
-@case
 def test_the_python_receiver_reads_the_c_stream_byte_by_byte_in_order():
     v = vectors()
     stream = b"".join(w for _, w, _ in v)
@@ -125,7 +133,6 @@ def test_the_python_receiver_reads_the_c_stream_byte_by_byte_in_order():
     same("frames read", [list(p) for _, p in got], [list(w[4:-4]) for _, w, _ in v])
 
 
-@case
 def test_the_python_receiver_drops_a_frame_with_one_bit_flipped_and_reads_the_next():
     v = vectors()
     bad = bytearray(v[0][1])
@@ -175,7 +182,6 @@ def changed(old, new):
     return text.replace(old, new)
 
 
-@case
 def test_the_schema_as_it_is_generates_code_that_builds():
     with tempfile.TemporaryDirectory() as d:
         r, err = generate(schema_text(), d)
@@ -193,28 +199,23 @@ def refused(text, check):
         assert check in err, "the build fails, but not naming %s:\n%s" % (check, err)
 
 
-@case
 def test_a_field_out_of_the_structs_order_fails_the_build_naming_it():
     refused(changed("    i32 seq\n    i32 episode\n", "    i32 episode\n    i32 seq\n"),
             "hal_frame_episode_at_8")
 
 
-@case
 def test_a_field_of_another_type_fails_the_build_naming_it():
     refused(changed("    f32 reward\n", "    i32 reward\n"), "hal_command_reward_is_int32_t")
 
 
-@case
 def test_an_array_of_another_count_fails_the_build_naming_it():
     refused(changed("    f32 q[HAL_ACTIONS]\n", "    f32 q[4]\n"), "hal_command_q_is_16_bytes")
 
 
-@case
 def test_a_field_the_struct_lacks_fails_the_build():
     refused(changed("    u8 done\n", "    u8 done\n    u8 extra\n"), "extra")
 
 
-@case
 def test_a_schema_error_is_one_line_naming_the_file_and_line():
     text = changed("    u32 rx_max ", "    u24 rx_max ")
     line = text[:text.index("u24")].count("\n") + 1
@@ -226,7 +227,6 @@ def test_a_schema_error_is_one_line_naming_the_file_and_line():
             "not one line naming uart.msg:%d and u24: %r" % (line, err)
 
 
-@case
 def test_a_value_that_does_not_fit_its_field_is_refused_naming_it():
     try:
         uart.HELLO.pack(version=uart.VERSION, rx_max=-1)
@@ -242,7 +242,6 @@ def test_a_value_that_does_not_fit_its_field_is_refused_naming_it():
         raise AssertionError("FRAME packs one range for %d beams" % uart.FRAME.fields[4].count)
 
 
-@case
 def test_a_payload_of_another_length_is_refused():
     for msg, n in ((uart.COMMAND, uart.COMMAND.size - 1), (uart.BYE, uart.BYE.size + 1),
                    (uart.PARAMS, uart.PARAMS.size + uart.PARAMS.tail_max + 1)):
@@ -271,14 +270,12 @@ def probe(body, extra=()):
         return p.stdout
 
 
-@case
 def test_every_error_name_python_reads_has_the_firmwares_value():
     out = probe("\n".join('    printf("%s %%d\\n", (int)%s);' % (n, n) for n in errors.CODES))
     got = dict((n, int(v)) for n, v in (l.split() for l in out.splitlines()))
     same("the codes", sorted(got.items()), sorted(errors.CODES.items()))
 
 
-@case
 def test_every_code_the_firmware_knows_python_reads():
     # it2_strerror names every code the firmware has: those are the enum.
     out = probe('    for (int v = -1024; v <= 0; v++) {\n'
@@ -287,7 +284,6 @@ def test_every_code_the_firmware_knows_python_reads():
     same("the values", sorted(int(v) for v in out.split()), sorted(errors.CODES.values()))
 
 
-@case
 def test_every_code_the_bridge_explains_is_a_firmware_code():
     for name, why in errors.REFUSED.items():
         assert name in errors.CODES, "REFUSED explains %s, which it2_err.h lacks" % name
@@ -296,7 +292,6 @@ def test_every_code_the_bridge_explains_is_a_firmware_code():
     same("why_refused of a code it2_err.h lacks", errors.why_refused(-3), ("error", "IT2_E_?"))
 
 
-@case
 def test_a_header_of_another_shape_is_one_line_naming_the_file_and_line():
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "it2_err.h")
@@ -308,15 +303,3 @@ def test_a_header_of_another_shape_is_one_line_naming_the_file_and_line():
             assert ("%s:3:" % path) in str(e) and "\n" not in str(e), str(e)
         else:
             raise AssertionError("errors.parse reads IT2_E_IO = -5 + 1")
-
-
-def main(argv):
-    if argv[:1] != ["--vectors"] or len(argv) < 4 or argv[2] != "--cc":
-        print("usage: test_uart.py --vectors PROTO_VECTORS --cc CC [SUBSTRING...]", file=sys.stderr)
-        return 2
-    ARGS["vectors"], ARGS["cc"] = argv[1], argv[3]
-    return cmocka_runner.main(CASES, argv[4:])
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

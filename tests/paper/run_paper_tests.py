@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Smoke tests of the paper-reproduction tooling (it2 planner, it2 sweep,
 it2 figures, it2 zeroshot, tools/it2lab/study/): the planner against hand-computed lengths, an
 independent clearance check and a grid search; the statistics against
@@ -11,9 +10,7 @@ figures), resume, and refuse a bad option or map with one line.
 The Ray engine of it2 sweep: its sweep's summary the same bytes as the
 local engine's, a resume that submits nothing, a cluster at an --address
 whose worker is another build (nothing kept).
-Prints CMocka-like lines so scripts/run-tests counts each case.
-
-  run_paper_tests.py [SUBSTRING...]    run the cases whose name contains one
+A pytest suite (build/host/tests/paper-tests).
 """
 import csv
 import heapq
@@ -28,24 +25,17 @@ import tempfile
 import threading
 import time
 
+import pytest
+
+from it2lab.common import geometry, robot
+from it2lab.study import planner, stats, sweep
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 IT2 = [sys.executable, "-m", "it2lab"]     # `it2`, in this interpreter
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
-import cmocka_runner  # noqa: E402
-from it2lab.common import geometry
-from it2lab.study import planner, stats, sweep  # noqa: E402
-from it2lab.common import robot  # noqa: E402
-
 SMALL_MAP = os.path.join(ROOT, "tests", "paper", "maps", "small.json")
 SHIPPED = sorted(os.path.join(ROOT, "maps", f) for f in os.listdir(os.path.join(ROOT, "maps")))
 R, RHO = robot.ROBOT_RADIUS_M, robot.GOAL_RADIUS_M   # hal.h's robot block
 TMP = tempfile.mkdtemp(prefix="paper-tests-")
-CASES = []
-
-
-def case(fn):
-    CASES.append(fn)
-    return fn
 
 
 def tool(name, *args, timeout=120):
@@ -127,7 +117,6 @@ def plan_json(map_path):
     return doc
 
 
-@case
 def test_mapgen_same_seed_same_bytes_and_the_simulator_and_planner_accept_it():
     a, b = os.path.join(TMP, "gen-a.json"), os.path.join(TMP, "gen-b.json")
     for path in (a, b):
@@ -147,7 +136,6 @@ def test_mapgen_same_seed_same_bytes_and_the_simulator_and_planner_accept_it():
     assert kinds <= {"box", "circle", "polygon"}
 
 
-@case
 def test_mapgen_draws_boxes_circles_and_polygons_over_seeds_at_varied_density():
     kinds, densities = set(), []
     for seed in range(1, 7):
@@ -161,7 +149,6 @@ def test_mapgen_draws_boxes_circles_and_polygons_over_seeds_at_varied_density():
     assert max(densities) > 1.5 * min(densities), densities
 
 
-@case
 def test_curriculum_trains_one_network_over_generated_maps_then_evaluates_it_zero_shot():
     out = os.path.join(TMP, "curriculum")
     rc, stdout, err = tool("curriculum", "--algo", "it2fnn-q", "--seed", "2", "--out", out,
@@ -206,7 +193,6 @@ def zeroshot_once():
     return None
 
 
-@case
 def test_zeroshot_trains_a_curriculum_per_seed_and_evaluates_it_on_every_map():
     so = zeroshot_once()
     if so is not None:
@@ -225,7 +211,6 @@ def test_zeroshot_trains_a_curriculum_per_seed_and_evaluates_it_on_every_map():
     assert held["name"] == "gen-1"
 
 
-@case
 def test_zeroshot_summary_counts_every_evaluation_with_its_interval_and_provenance():
     zeroshot_once()
     doc = json.load(open(os.path.join(ZS, "summary.json")))
@@ -249,7 +234,6 @@ def test_zeroshot_summary_counts_every_evaluation_with_its_interval_and_provenan
     assert "| seed 1 | %s |" % p["params_sha256"][:12] in md and "| **all 1** |" in md, md
 
 
-@case
 def test_zeroshot_run_again_runs_nothing_and_rewrites_the_same_summary():
     zeroshot_once()
     with ZS_LOCK:
@@ -262,7 +246,6 @@ def test_zeroshot_run_again_runs_nothing_and_rewrites_the_same_summary():
         assert open(os.path.join(ZS, "summary.json")).read() == summary
 
 
-@case
 def test_zeroshot_evaluates_again_only_a_partial_evaluation():
     zeroshot_once()
     with ZS_LOCK:
@@ -280,7 +263,6 @@ def test_zeroshot_evaluates_again_only_a_partial_evaluation():
         assert open(cut).read() == text, "the same run gives the same bytes"
 
 
-@case
 def test_zeroshot_paths_draws_one_panel_per_run_not_at_the_goal():
     zeroshot_once()
     copy = os.path.join(TMP, "zs-paths")
@@ -299,7 +281,6 @@ def test_zeroshot_paths_draws_one_panel_per_run_not_at_the_goal():
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
 
 
-@case
 def test_zeroshot_refuses_a_bad_option_and_other_settings_in_its_dir_before_any_run():
     out = os.path.join(TMP, "zs-bad")
     rc, so, se = tool("zeroshot", "--algo", "it2fnn-q", "--seeds", "1", "--out", out,
@@ -317,13 +298,11 @@ def test_zeroshot_refuses_a_bad_option_and_other_settings_in_its_dir_before_any_
     assert rc == 2 and "below 1,000,000" in se, (rc, se)
 
 
-@case
 def test_mapgen_refuses_a_bad_size_with_exit_2():
     rc, _, err = tool("mapgen", "--seed", "1", "--out", os.path.join(TMP, "x.json"), "--width", "1")
     assert rc == 2 and "--width" in err, (rc, err)
 
 
-@case
 def test_planner_open_map_length_is_straight_line_minus_goal_radius():
     path = write_map("open", {"width": 10.0, "height": 8.0, "goal": {"x": 8.0, "y": 6.5},
                               "obstacles": []})
@@ -332,7 +311,6 @@ def test_planner_open_map_length_is_straight_line_minus_goal_radius():
     check_path(path, doc)
 
 
-@case
 def test_planner_one_box_length_matches_hand_computation():
     # Around the top of a 1 x 1 box at (5, 2): tangent from the start to the
     # corner circle at (4.5, 2.5) (radius r), its arc, the top edge pushed
@@ -348,7 +326,6 @@ def test_planner_one_box_length_matches_hand_computation():
     check_path(path, doc)
 
 
-@case
 def test_planner_one_circle_length_matches_hand_computation():
     # Tangents from start and goal to the circle grown by r, and the arc
     # between the two tangent points.
@@ -361,7 +338,6 @@ def test_planner_one_circle_length_matches_hand_computation():
     check_path(path, doc)
 
 
-@case
 def test_planner_leaves_an_arc_that_a_neighbour_blocks():
     # A thin post from the top wall to 0.3 m above the circle: both tangent
     # points of the way over the grown circle (the shorter way from a start
@@ -380,7 +356,6 @@ def test_planner_leaves_an_arc_that_a_neighbour_blocks():
     check_path(path, doc)
 
 
-@case
 def test_planner_ends_on_an_arc_where_an_obstacle_covers_the_goal():
     # The grown circle (radius 0.55 about (8.5, 2)) covers the goal point
     # (9, 2): the path runs along its arc to where the arc meets the goal
@@ -396,7 +371,6 @@ def test_planner_ends_on_an_arc_where_an_obstacle_covers_the_goal():
     check_path(path, doc)
 
 
-@case
 def test_planner_takes_a_gap_exactly_as_wide_as_the_disc():
     # Two boxes leave a gap of 0.4 m + 1 mm on the straight line: the disc
     # passes, so the length is the straight line.
@@ -408,7 +382,6 @@ def test_planner_takes_a_gap_exactly_as_wide_as_the_disc():
     check_path(path, doc)
 
 
-@case
 def test_planner_reports_no_path_when_a_wall_cuts_off_the_goal():
     path = write_map("walled", {"width": 10.0, "height": 4.0, "obstacles": [
         {"type": "box", "x": 5.0, "y": 2.0, "w": 0.2, "h": 3.7}]})
@@ -416,13 +389,11 @@ def test_planner_reports_no_path_when_a_wall_cuts_off_the_goal():
     assert rc == 1 and "no collision-free path" in se, "exit %d, stderr %r" % (rc, se)
 
 
-@case
 def test_planner_refuses_a_missing_map_with_status_2():
     rc, so, se = tool("planner", os.path.join(TMP, "nope.json"))
     assert rc == 2 and se.startswith("error: planner:"), "exit %d, stderr %r" % (rc, se)
 
 
-@case
 def test_the_old_tool_paths_run_it2_from_any_directory():
     a, b = os.path.join(TMP, "shim-a.json"), os.path.join(TMP, "shim-b.json")
     assert tool("mapgen", "--seed", "21", "--out", a)[0] == 0
@@ -439,7 +410,6 @@ def test_the_old_tool_paths_run_it2_from_any_directory():
             "tools/%s --help: exit %d, %r" % (name, p.returncode, (p.stdout + p.stderr)[:200])
 
 
-@case
 def test_it2_lists_every_subcommand_with_one_line_each():
     p = subprocess.run(IT2 + ["--help"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
@@ -451,14 +421,12 @@ def test_it2_lists_every_subcommand_with_one_line_each():
         assert name in names, "%s missing from `it2 --help`:\n%s" % (name, p.stdout)
 
 
-@case
 def test_map_check_says_ok_for_every_shipped_map():
     for path in SHIPPED:
         rc, so, se = tool("map", "check", path)
         assert (rc, so) == (0, "ok\n"), "%s: exit %d, stdout %r, stderr %r" % (path, rc, so, se)
 
 
-@case
 def test_map_check_names_the_map_whose_goal_the_disc_cannot_reach():
     path = write_map("walled-check", {"width": 10.0, "height": 4.0, "obstacles": [
         {"type": "box", "x": 5.0, "y": 2.0, "w": 0.2, "h": 3.7}]})
@@ -468,7 +436,6 @@ def test_map_check_names_the_map_whose_goal_the_disc_cannot_reach():
         "not reachable" in se, se
 
 
-@case
 def test_map_check_passes_on_the_simulators_verdict_on_a_malformed_map():
     path = write_map("no-width", {"height": 4.0, "obstacles": []})
     rc, so, se = tool("map", "check", path)
@@ -477,7 +444,6 @@ def test_map_check_passes_on_the_simulators_verdict_on_a_malformed_map():
         "width" in se, se
 
 
-@case
 def test_fnn_q81_runs_share_the_setting_of_the_other_algorithms():
     def result(algo, sets, rules):
         constants = {"fnn.sets_per_input": sets, "fnn.rules": rules, "it2fnn.rules": 81}
@@ -491,7 +457,6 @@ def test_fnn_q81_runs_share_the_setting_of_the_other_algorithms():
     assert sweep.setting_key(other) != base  # another build's constant still counts
 
 
-@case
 def test_planner_paths_on_shipped_maps_keep_the_disc_clear():
     for path in SHIPPED + [SMALL_MAP]:
         check_path(path, plan_json(path))
@@ -528,7 +493,6 @@ def grid_length(m, h):
     return None
 
 
-@case
 def test_planner_length_lies_just_below_a_16_connected_grid_search():
     for name in ("default", "u-trap"):
         m = geometry.load_map(os.path.join(ROOT, "maps", name + ".json"))
@@ -541,21 +505,18 @@ def test_planner_length_lies_just_below_a_16_connected_grid_search():
 
 # ------------------------------------------------------------- statistics
 
-@case
 def test_t_quantile_matches_the_printed_table():
     table = {1: 12.706, 2: 4.303, 5: 2.571, 10: 2.228, 29: 2.045, 30: 2.042, 120: 1.980}
     for df, t in table.items():
         assert abs(stats.t_quantile(0.975, df) - t) < 6e-4, "df %d: %.5f" % (df, stats.t_quantile(0.975, df))
 
 
-@case
 def test_t_cdf_inverts_t_quantile():
     for df in (1, 3, 7, 19, 60):
         for p in (0.6, 0.9, 0.975, 0.995):
             assert abs(stats.t_cdf(stats.t_quantile(p, df), df) - p) < 1e-9, (df, p)
 
 
-@case
 def test_mean_ci_uses_the_t_quantile_of_n_minus_1_degrees():
     xs = [2, 4, 4, 4, 5, 5, 7, 9]
     n, mean, lo, hi = stats.mean_ci(xs)
@@ -566,7 +527,6 @@ def test_mean_ci_uses_the_t_quantile_of_n_minus_1_degrees():
     assert stats.mean_ci([]) == (0, None, None, None)
 
 
-@case
 def test_wilson_interval_matches_the_closed_form_and_its_symmetry():
     rate, lo, hi = stats.wilson(0, 10)
     assert rate == 0.0 and lo == 0.0 and abs(hi - 3.8415 / 13.8415) < 1e-4, hi   # z^2 / (n + z^2)
@@ -628,7 +588,6 @@ def summary_groups(out):
     return {m["algo"] + str(m["seed"]): m for m in metrics}, {k[1]: g for k, g in groups}
 
 
-@case
 def test_summary_treats_a_null_first_goal_as_missing_and_counts_it():
     out = os.path.join(TMP, "fake1")
     fake_sweep(out)
@@ -638,7 +597,6 @@ def test_summary_treats_a_null_first_goal_as_missing_and_counts_it():
     assert g["bp-q"]["first_goal"][:2] == (0, None) and g["bp-q"]["first_goal_never"] == 1
 
 
-@case
 def test_summary_normalises_rewards_by_the_range_of_the_map():
     out = os.path.join(TMP, "fake2")
     fake_sweep(out)
@@ -651,7 +609,6 @@ def test_summary_normalises_rewards_by_the_range_of_the_map():
         assert abs(runs[key]["mean_reward"] - sum(rewards) / 3) < 1e-12, key
 
 
-@case
 def test_summary_greedy_steps_and_path_ratio_count_successful_evals_only():
     out = os.path.join(TMP, "fake3")
     fake_sweep(out)
@@ -664,7 +621,6 @@ def test_summary_greedy_steps_and_path_ratio_count_successful_evals_only():
     assert it2["train_collisions"][1] == 2 / 3 and g["bp-q"]["train_collisions"][1] == 3
 
 
-@case
 def test_summary_files_do_not_depend_on_the_order_runs_were_written():
     a, b = os.path.join(TMP, "fake4a"), os.path.join(TMP, "fake4b")
     fake_sweep(a, 1)
@@ -677,7 +633,6 @@ def test_summary_files_do_not_depend_on_the_order_runs_were_written():
             assert fa.read() == fb.read(), name
 
 
-@case
 def test_summary_ignores_a_partial_run():
     out = os.path.join(TMP, "fake5")
     fake_sweep(out)
@@ -689,7 +644,6 @@ def test_summary_ignores_a_partial_run():
     assert g["bp-q"]["runs"] == 1
 
 
-@case
 def test_summary_ignores_runs_of_another_config_id_and_of_the_old_layout():
     out = os.path.join(TMP, "fake6")
     fake_sweep(out)
@@ -705,7 +659,6 @@ def test_summary_ignores_runs_of_another_config_id_and_of_the_old_layout():
         and "1 runs outside a config directory" in last, last
 
 
-@case
 def test_summary_keeps_settings_apart_in_rows_and_reward_ranges():
     # it2fnn-q seed 1 again with k_obs 0.05 (config id ...c): its own row,
     # named by what differs from the defaults, and its own reward range
@@ -744,7 +697,6 @@ def test_summary_keeps_settings_apart_in_rows_and_reward_ranges():
     assert [r for r in runs if "00000000000c" not in r] == base["runs.csv"].splitlines(), runs
 
 
-@case
 def test_seed_lists_take_ranges_and_lists_and_refuse_the_rest():
     assert sweep.parse_seeds("1-3,5,7-8") == [1, 2, 3, 5, 7, 8]
     assert sweep.parse_seeds("2,2,1") == [1, 2]
@@ -804,7 +756,6 @@ def mtimes(root):
     return out
 
 
-@case
 def test_sweep_writes_one_result_per_run_in_the_tree_and_a_summary():
     so = sweep_once() or ""
     names = run_names()
@@ -831,7 +782,6 @@ def test_sweep_writes_one_result_per_run_in_the_tree_and_a_summary():
     assert os.path.exists(os.path.join(SWEEP, "small", "shortest.json"))
 
 
-@case
 def test_sweep_skips_complete_runs_and_reruns_a_partial_one():
     sweep_once()
     names = run_names()
@@ -889,7 +839,6 @@ def mix_summary():
         return {r["config_id"]: r for r in csv.DictReader(f)}
 
 
-@case
 def test_sweeps_of_other_experiment_args_into_one_dir_never_mix():
     m = mix_once()
     ida, idb = dry_id("it2fnn-q", "0"), dry_id("it2fnn-q", "0", "--k-obs", "0.05")
@@ -915,7 +864,6 @@ def test_sweeps_of_other_experiment_args_into_one_dir_never_mix():
     assert sorted(rows) == sorted([ida, idb]) and all(r["runs"] == "2" for r in rows.values()), rows
 
 
-@case
 def test_summary_names_what_differs_from_the_defaults():
     m = mix_once()
     ida, idb = dry_id("it2fnn-q", "0"), dry_id("it2fnn-q", "0", "--k-obs", "0.05")
@@ -929,7 +877,6 @@ def test_summary_names_what_differs_from_the_defaults():
     assert "config %s: small/it2fnn-q/noise0, defaults" % ida in m["a"].splitlines(), m["a"]
 
 
-@case
 def test_sweep_run_again_resumes_and_runs_nothing_new():
     m = mix_once()
     with open(os.path.join(MIX, "summary.md")) as f:
@@ -945,7 +892,6 @@ def test_sweep_run_again_resumes_and_runs_nothing_new():
         assert f.read() == md
 
 
-@case
 def test_sweep_refuses_a_bad_experiment_arg_or_map_with_one_line_before_any_run():
     bad_map = os.path.join(TMP, "unnamed.json")
     with open(bad_map, "w") as f:
@@ -963,14 +909,12 @@ def test_sweep_refuses_a_bad_experiment_arg_or_map_with_one_line_before_any_run(
         assert so == "" and not os.path.exists(out), (so, "%s exists" % out)
 
 
-@case
 def test_sweep_refuses_an_unknown_algorithm_with_status_2():
     rc, so, se = tool("sweep", "--algos", "dqn", "--seeds", "1", "--maps", SMALL_MAP,
                       "--out", os.path.join(TMP, "bad"))
     assert rc == 2 and "unknown dqn" in se, se
 
 
-@case
 def test_summarize_again_gives_the_same_bytes():
     sweep_once()
     with open(os.path.join(SWEEP, "summary.md")) as f:
@@ -982,7 +926,6 @@ def test_summarize_again_gives_the_same_bytes():
     assert so.startswith(first)
 
 
-@case
 def test_figures_writes_every_figure_and_table2_and_copies_cited_pngs():
     sweep_once()
     out, docs = os.path.join(TMP, "figs"), os.path.join(TMP, "docs")
@@ -1003,7 +946,6 @@ def test_figures_writes_every_figure_and_table2_and_copies_cited_pngs():
     assert "img/none.png" in so
 
 
-@case
 def test_figures_refuse_a_cell_of_two_config_ids_unless_one_is_chosen():
     mix_once()
     ida, idb = dry_id("it2fnn-q", "0"), dry_id("it2fnn-q", "0", "--k-obs", "0.05")
@@ -1148,7 +1090,6 @@ def files_under(root, name):
     return out
 
 
-@case
 def test_ray_engine_sweep_gives_the_local_engines_summary_bytes():
     m = ray_once()
     for name in ("summary.md", "summary.csv", "runs.csv"):
@@ -1176,7 +1117,6 @@ def test_ray_engine_sweep_gives_the_local_engines_summary_bytes():
         m["ray_s"], head[0].split("(")[-1].rstrip(")"), m["local_s"]))
 
 
-@case
 def test_ray_engine_run_again_resumes_and_submits_nothing():
     m = ray_once()
     with open(os.path.join(RAY_DIR, "summary.md"), "rb") as f:
@@ -1194,7 +1134,6 @@ def test_ray_engine_run_again_resumes_and_submits_nothing():
         assert f.read() == md
 
 
-@case
 def test_ray_engine_on_a_cluster_at_an_address_keeps_no_result_of_another_build():
     # The cluster of ray_head(): each run fails twice and keeps nothing but
     # its log and result.other-version.json; the cluster outlives the sweep.
@@ -1225,7 +1164,6 @@ def test_ray_engine_on_a_cluster_at_an_address_keeps_no_result_of_another_build(
         assert len(f.read().splitlines()) == 1, "a run of another build in the summary"
 
 
-@case
 def test_sweep_refuses_an_address_without_the_ray_engine():
     rc, so, se = tool("sweep", *RAY_ARGS, "--address", "127.0.0.1:6379",
                       "--out", os.path.join(TMP, "no-engine"))
@@ -1233,17 +1171,17 @@ def test_sweep_refuses_an_address_without_the_ray_engine():
     assert not os.path.exists(os.path.join(TMP, "no-engine"))
 
 
-# ------------------------------------------------------------- runner
+# ------------------------------------------------------------- the run
 
-def prefetch_ray(argv):
-    """Start the Ray sweeps (ray_once), then the cluster of the --address
+@pytest.fixture(scope="session", autouse=True)
+def _suite(request):
+    """Starts the Ray sweeps (ray_once), then the cluster of the --address
     case (ray_head), in the background when a Ray case is chosen: Ray's
     start is mostly waiting, so it overlaps the other cases instead of
     adding to them, and the two Ray starts do not overlap each other. A
-    failure there is the case's to report (it runs ray_once again)."""
-    names = [a for a in (argv[2:] if argv[:1] == ["-j"] else argv)]
-    if any("ray_engine" in c.__name__ and (not names or any(n in c.__name__ for n in names))
-           for c in CASES):
+    failure there is the case's to report (it runs ray_once again). After
+    the suite: the cluster stopped, the suite's files removed."""
+    if any("ray_engine" in item.name for item in request.session.items):
         def run():
             try:
                 ray_once()
@@ -1254,17 +1192,6 @@ def prefetch_ray(argv):
             except AssertionError:   # the cases were done first
                 pass
         threading.Thread(target=run, daemon=True).start()
-
-
-def main(argv):
-    prefetch_ray(argv)
-
-    def finish(failed):
-        stop_ray_head(last=True)
-        shutil.rmtree(TMP, ignore_errors=True)
-
-    return cmocka_runner.main([(c.__name__, c) for c in CASES], argv, finish=finish)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    yield
+    stop_ray_head(last=True)
+    shutil.rmtree(TMP, ignore_errors=True)

@@ -1,12 +1,9 @@
-#!/usr/bin/env python3
 """Tests of the type-2 study's statistics and tool (tools/it2lab/study/type2.py,
 it2 type2): every interval and p-value against an answer worked
 out here by other means (the closed form, the hypergeometric terms, the
 normal approximation written out), then the tool on a made-up sweep
 directory whose cells are counted by hand.
-Prints CMocka-like lines so scripts/run-tests counts each case.
-
-  run_type2_tests.py [SUBSTRING...]    run the cases whose name contains one
+A pytest suite (build/host/tests/type2-tests).
 """
 import hashlib
 import json
@@ -17,21 +14,17 @@ import sys
 import tempfile
 from statistics import NormalDist
 
+from pytest import approx
+
+from it2lab.study import sweep, type2
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 IT2 = [sys.executable, "-m", "it2lab"]     # `it2`, in this interpreter
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
-import cmocka_runner  # noqa: E402
-from it2lab.study import sweep, type2  # noqa: E402
-
 TMP = tempfile.mkdtemp(prefix="type2-tests-")
-CASES = []
-case = cmocka_runner.collector(CASES)
-near = cmocka_runner.near
 
 
 # ------------------------------------------------------------- statistics
 
-@case
 def test_wilson_interval_of_7_of_10_is_the_closed_form():
     z = 1.959963984540054
     den = 10 + z * z
@@ -40,33 +33,29 @@ def test_wilson_interval_of_7_of_10_is_the_closed_form():
                                            "steps": 1 if i < 7 else None}
                                           for i in range(10)])["success"]
     assert (k, rate) == (7, 0.7)
-    near(lo, centre - half, 1e-12, "lo")
-    near(hi, centre + half, 1e-12, "hi")
-    near(lo, 0.3968, 1e-4, "lo against the printed 0.3968")
-    near(hi, 0.8922, 1e-4, "hi against the printed 0.8922")
+    assert lo == approx(centre - half, abs=1e-12), "lo"
+    assert hi == approx(centre + half, abs=1e-12), "hi"
+    assert lo == approx(0.3968, abs=1e-4), "lo against the printed 0.3968"
+    assert hi == approx(0.8922, abs=1e-4), "hi against the printed 0.8922"
 
 
-@case
 def test_fisher_exact_of_the_tea_tasting_table_is_34_over_70():
     # 3/4 against 1/4, margins 4: tables with 0, 1, 3, 4 of the first row's
     # successes are as likely or less than the one seen: (1 + 16 + 16 + 1) / 70.
-    near(type2.fisher_p(3, 4, 1, 4), 34 / 70, 1e-12, "p")
+    assert type2.fisher_p(3, 4, 1, 4) == approx(34 / 70, abs=1e-12), "p"
 
 
-@case
 def test_fisher_exact_of_10_of_10_against_5_of_10_is_both_extreme_tables():
     both = 2 * math.comb(15, 10) * math.comb(5, 0) / math.comb(20, 10)
-    near(type2.fisher_p(10, 10, 5, 10), both, 1e-12, "p")
+    assert type2.fisher_p(10, 10, 5, 10) == approx(both, abs=1e-12), "p"
     assert type2.fisher_p(5, 10, 5, 10) == 1.0
 
 
-@case
 def test_mann_whitney_of_two_separated_samples_of_3_is_the_exact_2_over_20():
     # U = 0: of the C(6, 3) = 20 equally likely rankings, one as extreme each way.
-    near(type2.mann_whitney_p([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]), 2 / 20, 1e-12, "p")
+    assert type2.mann_whitney_p([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]) == approx(2 / 20, abs=1e-12), "p"
 
 
-@case
 def test_mann_whitney_with_ties_is_the_normal_approximation_written_out():
     xs = [0, 1, 1, 2, 3, 3, 3, 5, 8, 9, 9, 12]
     ys = [2, 3, 5, 5, 7, 9, 10, 12, 12, 14, 15, 20]
@@ -84,17 +73,15 @@ def test_mann_whitney_with_ties_is_the_normal_approximation_written_out():
     sd = math.sqrt(n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1))))
     z = (u - n1 * n2 / 2 - 0.5) / sd   # with the continuity correction
     want = 2 * (1 - NormalDist().cdf(z))
-    near(type2.mann_whitney_p(xs, ys), want, 1e-9, "p")
+    assert type2.mann_whitney_p(xs, ys) == approx(want, abs=1e-9), "p"
     assert want < 0.05
 
 
-@case
 def test_mann_whitney_of_one_constant_value_on_both_sides_is_1_and_of_an_empty_side_none():
     assert type2.mann_whitney_p([100, 100], [100, 100, 100]) == 1.0
     assert type2.mann_whitney_p([], [1, 2]) is None
 
 
-@case
 def test_holm_multiplies_by_the_number_left_and_never_lets_p_fall_with_rank():
     # sorted 0.005, 0.01, 0.03, 0.04 -> 4x, 3x, 2x (0.06), 1x (0.04, held at 0.06)
     got = type2.holm([0.01, 0.04, None, 0.03, 0.005])
@@ -102,11 +89,10 @@ def test_holm_multiplies_by_the_number_left_and_never_lets_p_fall_with_rank():
     for g, w in zip(got, want):
         assert (g is None) == (w is None), (got, want)
         if w is not None:
-            near(g, w, 1e-12, "holm")
+            assert g == approx(w, abs=1e-12), "holm"
     assert type2.holm([0.5, 0.9]) == [1.0, 1.0]
 
 
-@case
 def test_uncertainty_names_the_one_option_on_and_refuses_two():
     assert type2.uncertainty({"noise": 0.0, "actuator_noise": 0.0, "dropout": 0.0}) == ("none", 0.0)
     assert type2.uncertainty({"noise": 0.0, "actuator_noise": 0.2, "dropout": 0.0}) == \
@@ -158,7 +144,6 @@ def study(out):
     return rows, type2.analyse(rows)
 
 
-@case
 def test_study_cells_count_success_collisions_reward_and_successful_steps():
     out = os.path.join(TMP, "study")
     fake_study(out)
@@ -167,14 +152,14 @@ def test_study_cells_count_success_collisions_reward_and_successful_steps():
     it2 = cells[("m", "dropout", 0.2, "it2fnn-q")]
     assert it2["n"] == 3 and it2["success"][:2] == (2, 2 / 3)
     assert it2["collisions"][:2] == (3, 1.0)
-    near(it2["reward"][1], (4 + 5 + 6) / 3, 1e-12, "reward: the sum of a run's episodes")
+    assert it2["reward"][1] == approx((4 + 5 + 6) / 3, abs=1e-12), \
+        "reward: the sum of a run's episodes"
     assert it2["steps"][:2] == (2, 101.5), it2["steps"]   # seeds 1 and 2 only
     bp = cells[("m", "none", 0.0, "bp-q")]
     assert bp["success"][:2] == (1, 1 / 3) and bp["steps"][:3] == (1, 300.0, None)
     assert bp["reward"][1] == -4.0 and bp["collisions"][1] == 2.0
 
 
-@case
 def test_study_tests_every_pair_of_a_cell_and_holm_spans_the_whole_family():
     out = os.path.join(TMP, "study")
     fake_study(out)
@@ -183,14 +168,13 @@ def test_study_tests_every_pair_of_a_cell_and_holm_spans_the_whole_family():
         ("none", 0.0, "it2fnn-q", "bp-q"), ("noise", 0.1, "it2fnn-q", "bp-q"),
         ("dropout", 0.2, "it2fnn-q", "bp-q")]
     first = pairs[0]
-    near(first["p"]["success"], type2.fisher_p(3, 3, 1, 3), 1e-12, "success p")
+    assert first["p"]["success"] == approx(type2.fisher_p(3, 3, 1, 3), abs=1e-12), "success p"
     # three tests of one metric, all p = 0.1 (exact U, separated samples of 3): Holm 3 x 0.1.
     for p in pairs:
-        near(p["p"]["reward"], 0.1, 1e-12, "reward p")
-        near(p["holm"]["reward"], 0.3, 1e-12, "reward Holm")
+        assert p["p"]["reward"] == approx(0.1, abs=1e-12), "reward p"
+        assert p["holm"]["reward"] == approx(0.3, abs=1e-12), "reward Holm"
 
 
-@case
 def test_runs_with_two_uncertainties_on_are_refused_with_one_line():
     out = os.path.join(TMP, "mixed")
     fake_study(out)
@@ -201,7 +185,6 @@ def test_runs_with_two_uncertainties_on_are_refused_with_one_line():
     assert p.stderr.count("\n") == 1 and "more than one uncertainty on" in p.stderr, p.stderr
 
 
-@case
 def test_runs_of_another_setting_besides_the_uncertainty_are_refused():
     out = os.path.join(TMP, "other")
     fake_study(out)
@@ -214,7 +197,6 @@ def test_runs_of_another_setting_besides_the_uncertainty_are_refused():
         raise AssertionError("a run with another epsilon was taken into the study")
 
 
-@case
 def test_tool_writes_the_tables_and_a_figure():
     out = os.path.join(TMP, "tool")
     fake_study(out)
@@ -229,7 +211,6 @@ def test_tool_writes_the_tables_and_a_figure():
         assert len(f.read().splitlines()) == 1 + 3
 
 
-@case
 def test_pairs_with_lists_only_that_algorithms_pairs_but_the_csv_keeps_every_pair():
     out = os.path.join(TMP, "pairs-with")
     fake_study(out)
@@ -239,7 +220,3 @@ def test_pairs_with_lists_only_that_algorithms_pairs_but_the_csv_keeps_every_pai
     assert "IT2FNN-Q - BP-Q" not in p.stdout, p.stdout
     with open(os.path.join(out, "type2_pairs.csv")) as f:
         assert len(f.read().splitlines()) == 1 + 3
-
-
-if __name__ == "__main__":
-    sys.exit(cmocka_runner.main(CASES, sys.argv[1:]))

@@ -16,7 +16,7 @@ import time
 from bus_cases import (DEFAULT_MAP, HOSTILE, LANE, children, cmdline, controller_drops,
                        experiment, quiet_result, result, same_run, write_key)
 from ctl_cases import IT2NAV, ScriptedSim, drive
-from runner import case, port
+from silkit import port
 from silkit import IT2SIM, ROOT, lcm_url, lcmwire, run_sim
 from it2nav import sensor_frame_t
 
@@ -73,7 +73,6 @@ def keyed_pair(tmp, url, key, seed=3, episodes=10, before_controller=None, ctl_a
 
 # --- forgers -------------------------------------------------------------
 
-@case
 def test_a_forger_that_claims_first_and_commands_drives_nothing_and_every_forgery_is_bad_tag():
     url = lcm_url(port())
     with tempfile.TemporaryDirectory() as tmp:
@@ -98,7 +97,6 @@ def test_a_forger_that_claims_first_and_commands_drives_nothing_and_every_forger
             ("undecodable", "bad_crc", "wrong_run", "other_controller", "unexpected_seq"), 0), d
 
 
-@case
 def test_without_a_key_the_same_forger_takes_the_run():
     # What the key prevents: both programs --insecure, the forger claims
     # first and drives; the real controller never gets a frame of its own.
@@ -116,7 +114,6 @@ def test_without_a_key_the_same_forger_takes_the_run():
         assert sent["command"] > 0 and sim["dropped"]["bad_tag"] == 0, (sent, sim["dropped"])
 
 
-@case
 def test_an_unsigned_call_for_a_controller_is_never_claimed():
     sim = ScriptedSim(["--timeout", "5"])
     call = sim.make(0)
@@ -132,7 +129,6 @@ def test_an_unsigned_call_for_a_controller_is_never_claimed():
     assert m["bad_tag"] >= 5 and m["wrong_run"] == m["bad_crc"] == 0, m
 
 
-@case
 def test_forged_frames_to_the_controller_are_dropped_counted_and_never_acted_on():
     sim = ScriptedSim()
     drive(sim, 3)
@@ -154,7 +150,6 @@ def test_forged_frames_to_the_controller_are_dropped_counted_and_never_acted_on(
             "0 unexpected seq, 4 bad tag") in sim.stderr.splitlines(), sim.stderr
 
 
-@case
 def test_a_forger_of_frames_on_a_real_run_changes_nothing_and_the_controller_counts_it():
     url = lcm_url(port())
     with tempfile.TemporaryDirectory() as tmp:
@@ -174,7 +169,6 @@ def test_a_forger_of_frames_on_a_real_run_changes_nothing_and_the_controller_cou
         assert d["unexpected_seq"] <= 3, d   # a resend overtaken, at most
 
 
-@case
 def test_the_runs_own_signed_messages_replayed_change_nothing():
     url = lcm_url(port())
     with tempfile.TemporaryDirectory() as tmp:
@@ -216,7 +210,6 @@ def key_path_of(argv):
     return argv[argv.index(b"--key-file") + 1].decode()
 
 
-@case
 def test_the_key_is_in_a_private_file_never_on_a_command_line_and_gone_after_the_run():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "run")
@@ -244,7 +237,6 @@ def test_the_key_is_in_a_private_file_never_on_a_command_line_and_gone_after_the
         assert result(out)["authenticated"] is True
 
 
-@case
 def test_an_interrupted_run_removes_its_key():
     with tempfile.TemporaryDirectory() as tmp:
         exp = experiment(os.path.join(tmp, "run"), episodes=200, wait=False, extra=["--quiet"],
@@ -276,14 +268,12 @@ def refused(argv):
     return p.stderr
 
 
-@case
 def test_a_program_without_key_file_or_insecure_refuses_to_start():
     for name, argv in programs(lcm_url(port())):
         err = refused(argv)
         assert "no key: pass --key-file FILE" in err and "--insecure" in err, (name, err)
 
 
-@case
 def test_a_key_file_group_or_others_may_read_is_refused():
     url = lcm_url(port())    # refused before either opens it
     with tempfile.TemporaryDirectory() as tmp:
@@ -294,7 +284,6 @@ def test_a_key_file_group_or_others_may_read_is_refused():
                 assert "readable by others (mode %03o)" % mode in err, (name, err)
 
 
-@case
 def test_a_key_file_not_of_exactly_32_bytes_is_refused():
     url = lcm_url(port())    # refused before either opens it
     with tempfile.TemporaryDirectory() as tmp:
@@ -305,7 +294,6 @@ def test_a_key_file_not_of_exactly_32_bytes_is_refused():
                 assert "not a key: %s, not 32" % said in err, (name, n, err)
 
 
-@case
 def test_insecure_says_so_in_one_line():
     for name, argv in programs(lcm_url(port())):
         p = subprocess.run(argv + ["--insecure"], capture_output=True, text=True, timeout=20)
@@ -316,7 +304,6 @@ def test_insecure_says_so_in_one_line():
 
 # --- readers ------------------------------------------------------------
 
-@case
 def test_readers_without_the_key_decode_every_message_of_a_keyed_run():
     raw = []
     run = run_sim(LANE, port(), None, ["--episodes", "1", "--max-steps", "3", "--quiet"])
@@ -330,7 +317,6 @@ def test_readers_without_the_key_decode_every_message_of_a_keyed_run():
     assert all(p.tag != lcmwire.NO_TAG for p in run.poses), "an unsigned pose"
 
 
-@case
 def test_an_insecure_run_sends_all_zero_tags_and_checks_none():
     run = run_sim(LANE, port(), None, ["--episodes", "0", "--max-steps", "3", "--quiet"],
                   out=True, key=False)
@@ -340,7 +326,6 @@ def test_an_insecure_run_sends_all_zero_tags_and_checks_none():
     assert run.stderr.count("not authenticated") == 1, run.stderr
 
 
-@case
 def test_inproc_runs_record_authenticated_true():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, episodes=1, extra=["--transport", "inproc"])

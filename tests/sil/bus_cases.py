@@ -19,7 +19,7 @@ import lcm
 from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t
 
 from ctl_cases import IT2NAV, ScriptedSim, drive
-from runner import case, port
+from silkit import port
 from silkit import (IT2SIM, MAPS, ROOT, Cmd, lcm_url, lcmwire, run_sim, wait_listening,
                     wheels)
 
@@ -45,7 +45,6 @@ def short_run(args=()):
 
 # --- the simulator's side ------------------------------------------------
 
-@case
 def test_every_message_of_a_run_carries_its_run_id_and_a_matching_crc():
     run = run_sim(LANE, port(), None, ["--episodes", "1", "--max-steps", "3", "--quiet"])
     assert run.returncode == 0, run.stderr
@@ -55,7 +54,6 @@ def test_every_message_of_a_run_carries_its_run_id_and_a_matching_crc():
     assert run.frames and all(f.ctl_id == run.ctl_id for f in run.frames)
 
 
-@case
 def test_the_run_id_is_new_for_every_run_whatever_the_seed():
     a = run_sim(LANE, port(), None, short_run(["--seed", "5"]), out=True)
     b = run_sim(LANE, port(), None, short_run(["--seed", "5"]), out=True)
@@ -64,7 +62,6 @@ def test_the_run_id_is_new_for_every_run_whatever_the_seed():
     assert a.out_bytes == b.out_bytes, "the run id reached the results"
 
 
-@case
 def test_the_first_frame_calls_for_a_controller_and_waits_for_a_claim():
     run = run_sim(LANE, port(), None, short_run())
     assert run.returncode == 0, run.stderr
@@ -75,7 +72,6 @@ def test_the_first_frame_calls_for_a_controller_and_waits_for_a_claim():
     assert first.ranges_m == call.ranges_m and first.utime == call.utime
 
 
-@case
 def test_commands_of_another_run_or_controller_or_with_a_bad_crc_or_seq_are_dropped_and_counted():
     # Every frame gets four bad commands to drive, then the good one, a stop.
     def policy(f):
@@ -96,7 +92,6 @@ def test_commands_of_another_run_or_controller_or_with_a_bad_crc_or_seq_are_drop
                                         r"\d+ unexpected seq, 0 bad tag", line[0]), run.stderr
 
 
-@case
 def test_padded_and_truncated_commands_are_undecodable():
     def noise(lc, f):
         m = motor_command_t()
@@ -111,7 +106,6 @@ def test_padded_and_truncated_commands_are_undecodable():
     assert run.out["dropped"]["undecodable"] >= 8, run.out["dropped"]
 
 
-@case
 def test_a_quiet_bus_drops_nothing():
     run = run_sim(LANE, port(), lambda f: Cmd(*wheels(1.0, 0.0)),
                   ["--episodes", "1", "--max-steps", "5", "--quiet"], out=True)
@@ -120,7 +114,6 @@ def test_a_quiet_bus_drops_nothing():
     assert run.out["aborted"] is None
 
 
-@case
 def test_silent_controller_ends_the_episode_as_aborted_stops_and_sends_the_done_frames():
     run = run_sim(LANE, port(), lambda f: Cmd(*wheels(1.0, 0.0)) if f.seq < 6 else None,
                   ["--episodes", "3", "--max-steps", "3", "--peer-timeout", "1", "--quiet"],
@@ -152,7 +145,6 @@ def call_until_claimed(sim, call, wait=5.0):
     assert sim.claims, "no claim within %g s" % wait
 
 
-@case
 def test_controller_claims_the_call_and_acts_only_on_frames_naming_it():
     sim = ScriptedSim()
     call = sim.make(0)
@@ -172,7 +164,6 @@ def test_controller_claims_the_call_and_acts_only_on_frames_naming_it():
     assert sim.rejected == [], "a command failed its CRC"
 
 
-@case
 def test_frames_of_another_run_with_a_bad_crc_or_an_unexpected_seq_never_reach_the_firmware():
     sim = ScriptedSim()
     drive(sim, 3)
@@ -196,7 +187,6 @@ def test_frames_of_another_run_with_a_bad_crc_or_an_unexpected_seq_never_reach_t
             "3 unexpected seq, 0 bad tag") in sim.stderr.splitlines(), sim.stderr
 
 
-@case
 def test_controller_that_loses_the_claim_lets_that_run_go_and_claims_the_next():
     sim = ScriptedSim(["--timeout", "5"])
     call = sim.make(0)
@@ -215,7 +205,6 @@ def test_controller_that_loses_the_claim_lets_that_run_go_and_claims_the_next():
     assert sim.finish(1) == 0, sim.stderr
 
 
-@case
 def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_acts():
     p = port()
     url = lcm_url(p)
@@ -295,7 +284,6 @@ def controller_drops(stderr):
                     map(int, m.groups())))
 
 
-@case
 def test_a_hostile_publisher_on_the_bus_changes_nothing_and_every_drop_is_counted():
     url = lcm_url(port())
     with tempfile.TemporaryDirectory() as tmp:
@@ -351,7 +339,6 @@ def paired(url, timeout=10.0):
     assert seen, "no run on %s paired within %g s" % (url, timeout)
 
 
-@case
 def test_two_runs_on_one_url_both_complete_with_their_own_results():
     url = lcm_url(port())
     with tempfile.TemporaryDirectory() as tmp:
@@ -367,7 +354,6 @@ def test_two_runs_on_one_url_both_complete_with_their_own_results():
         same_run(result(os.path.join(tmp, "b")), refs[4], "run B (seed 4)")
 
 
-@case
 def test_two_runs_started_at_once_on_one_url_pair_one_controller_each():
     url = lcm_url(port())
     with tempfile.TemporaryDirectory() as tmp:
@@ -397,7 +383,6 @@ def cmdline(pid):
         return []
 
 
-@case
 def test_killed_controller_gives_an_aborted_episode_and_an_incomplete_result():
     url = lcm_url(port())
     lc = lcm.LCM(url)

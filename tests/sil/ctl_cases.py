@@ -14,7 +14,7 @@ import time
 import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
-from runner import case, port
+from silkit import port
 from silkit import ROOT, lcm_url, lcmwire
 
 IT2NAV = os.environ.get("IT2NAV_BIN", os.path.join(ROOT, "build", "host", "it2nav"))
@@ -133,7 +133,6 @@ def drive(sim, n, start=0):
     return [sim.exchange(sim.make(start + s, step=s, goal=5.0 - 0.1 * s))[0] for s in range(n)]
 
 
-@case
 def test_controller_answers_every_frame_once_with_its_seq():
     sim = ScriptedSim(["--seed", "3"])
     cmds = drive(sim, 20)
@@ -144,7 +143,6 @@ def test_controller_answers_every_frame_once_with_its_seq():
     assert sim.finish(20) == 0, sim.stderr
 
 
-@case
 def test_controller_drives_by_the_speed_law_and_the_action_angle():
     sim = ScriptedSim()
     cmd, _ = sim.exchange(sim.make(0, ranges=[1.0] * 15))
@@ -156,7 +154,6 @@ def test_controller_drives_by_the_speed_law_and_the_action_angle():
     assert sim.finish(1) == 0
 
 
-@case
 def test_repeated_frame_is_answered_with_the_same_bytes():
     sim = ScriptedSim()
     drive(sim, 3)
@@ -170,7 +167,6 @@ def test_repeated_frame_is_answered_with_the_same_bytes():
     assert sim.finish(4) == 0
 
 
-@case
 def test_nan_range_stops_the_motors_names_the_frame_and_the_loop_goes_on():
     sim = ScriptedSim()
     drive(sim, 2)
@@ -189,7 +185,6 @@ def test_nan_range_stops_the_motors_names_the_frame_and_the_loop_goes_on():
     assert len(lines) == 2 and lines[0].endswith("seq (2)"), sim.stderr
 
 
-@case
 def test_undecodable_frames_are_dropped_reported_once_and_the_loop_goes_on():
     sim = ScriptedSim()
     drive(sim, 1)
@@ -204,7 +199,6 @@ def test_undecodable_frames_are_dropped_reported_once_and_the_loop_goes_on():
     assert len(lines) == 1, sim.stderr
 
 
-@case
 def test_controller_stops_the_motors_and_exits_3_when_the_simulator_vanishes():
     sim = ScriptedSim(["--timeout", "1"])
     drive(sim, 5)
@@ -219,21 +213,18 @@ def test_controller_stops_the_motors_and_exits_3_when_the_simulator_vanishes():
     assert stops and all(c.left_mps == 0.0 and c.right_mps == 0.0 for c in stops)
 
 
-@case
 def test_controller_with_no_simulator_at_all_exits_3():
     sim = ScriptedSim(["--timeout", "0.5"])
     rc = sim.wait()
     assert rc == 3 and sim.stderr.count("\n") <= 3, (rc, sim.stderr)
 
 
-@case
 def test_unknown_algorithm_is_a_usage_error():
     p = subprocess.run([IT2NAV, "run", "--algo", "sarsa-lambda"], capture_output=True,
                        text=True, timeout=10)
     assert p.returncode == 2 and "unknown algorithm 'sarsa-lambda'" in p.stderr, p.stderr
 
 
-@case
 def test_saved_parameters_reload_and_a_corrupt_file_is_refused():
     with tempfile.TemporaryDirectory() as tmp:
         params = os.path.join(tmp, "p.bin")
@@ -263,7 +254,6 @@ def experiment(out, seed=4, algo="it2fnn-q", noise="0.05", extra=()):
                           capture_output=True, text=True, timeout=120)
 
 
-@case
 def test_short_training_run_writes_a_valid_result():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp)
@@ -287,7 +277,6 @@ def test_short_training_run_writes_a_valid_result():
         assert ev["min_clearance_m"] >= 0.0
 
 
-@case
 def test_a_clean_run_prints_no_counters_line_unless_verbose():
     with tempfile.TemporaryDirectory() as tmp:
         for transport in ("lcm", "inproc"):
@@ -300,7 +289,6 @@ def test_a_clean_run_prints_no_counters_line_unless_verbose():
             assert len(lines) == 1 and " frames=" in lines[0], (transport, loud.stderr)
 
 
-@case
 def test_result_records_the_resolved_settings_map_hash_and_version():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, extra=("--k-obs", "0.05", "--range-origin", "surface"))
@@ -319,7 +307,6 @@ def test_result_records_the_resolved_settings_map_hash_and_version():
         assert r["version"] and "None" not in r["version"]
 
 
-@case
 def test_config_id_names_the_settings_not_the_seed():
     def dry(*args):
         p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
@@ -334,7 +321,6 @@ def test_config_id_names_the_settings_not_the_seed():
     assert dry("--seed", "1", "--k-obs", "0.09") == base  # the default, given
 
 
-@case
 def test_a_bad_option_or_map_stops_before_anything_starts():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")
@@ -348,7 +334,6 @@ def test_a_bad_option_or_map_stops_before_anything_starts():
             assert not os.path.exists(out), args
 
 
-@case
 def test_params_of_another_algorithm_stop_the_run_before_it_starts_naming_both_kinds():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         assert experiment(a, 5, noise="0", extra=("--transport", "inproc")).returncode == 0
@@ -361,7 +346,6 @@ def test_params_of_another_algorithm_stop_the_run_before_it_starts_naming_both_k
         assert not os.path.exists(out)
 
 
-@case
 def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         assert experiment(a, 5, noise="0").returncode == 0
@@ -378,7 +362,6 @@ def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
         assert r["config_id"] != trained["config_id"]
 
 
-@case
 def test_fnn_q81_trains_and_records_its_81_rules_and_blob_kind():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, algo="fnn-q81")
@@ -397,7 +380,6 @@ def test_fnn_q81_trains_and_records_its_81_rules_and_blob_kind():
         assert blob[:4] == b"IT2P" and int.from_bytes(blob[6:8], "little") == 4
 
 
-@case
 def test_stream_q_trains_and_records_its_constants_and_blob_kind():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, algo="stream-q")
@@ -415,7 +397,6 @@ def test_stream_q_trains_and_records_its_constants_and_blob_kind():
         assert blob[:4] == b"IT2P" and int.from_bytes(blob[6:8], "little") == 5
 
 
-@case
 def test_same_seed_same_result_bytes_for_every_algorithm():
     for algo in ("it2fnn-q", "fnn-q", "fnn-q81", "bp-q", "stream-q"):
         with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
@@ -455,7 +436,6 @@ def same_on_both_transports(out, map_name, algo, episodes, seed, *extra):
     assert a["config_id"] == b["config_id"] and a["config"] == b["config"], label
 
 
-@case
 def test_both_transports_give_the_same_run_for_every_algorithm_with_noise():
     for algo, extra in (("it2fnn-q", ("--noise", "0.05", "--eval-every", "2")),
                         ("fnn-q", ("--actuator-noise", "0.1", "--dropout", "0.1")),
@@ -466,7 +446,6 @@ def test_both_transports_give_the_same_run_for_every_algorithm_with_noise():
             same_on_both_transports(out, "default", algo, 4, 11, *extra)
 
 
-@case
 def test_both_transports_give_the_same_run_with_the_detour_and_saved_parameters():
     with tempfile.TemporaryDirectory() as out:
         same_on_both_transports(out, "u-trap", "it2fnn-q", 5, 5, "--detour-stall", "50")
@@ -490,7 +469,6 @@ def u_trap_run(out, *extra):
     return detour_map_run(out, "u-trap", 1, 120, *extra)
 
 
-@case
 def test_without_the_detour_option_the_u_trap_holds_the_greedy_robot():
     with tempfile.TemporaryDirectory() as tmp:
         r = u_trap_run(tmp)
@@ -498,7 +476,6 @@ def test_without_the_detour_option_the_u_trap_holds_the_greedy_robot():
         assert r["eval"]["outcome"] != "goal", r["eval"]["outcome"]
 
 
-@case
 def test_the_detour_option_takes_the_greedy_robot_out_of_the_u_trap():
     with tempfile.TemporaryDirectory() as tmp:
         r = u_trap_run(tmp, "--detour-stall", "50")
@@ -514,14 +491,12 @@ def narrow_gap_run(out, *extra):
     return detour_map_run(out, "narrow-gap", 3, 180, *extra)
 
 
-@case
 def test_without_the_detour_option_the_narrow_gap_holds_the_greedy_robot():
     with tempfile.TemporaryDirectory() as tmp:
         r = narrow_gap_run(tmp)
         assert r["eval"]["outcome"] != "goal", r["eval"]["outcome"]
 
 
-@case
 def test_the_detour_option_takes_the_greedy_robot_through_the_narrow_gap():
     with tempfile.TemporaryDirectory() as tmp:
         ev = narrow_gap_run(tmp, "--detour-stall", "50")["eval"]

@@ -7,7 +7,6 @@ import math
 import re
 
 from ctl_cases import ScriptedSim
-from runner import case
 
 COUNTERS = re.compile(r"^it2nav: counters:((?: \w+=\d+)+)$", re.M)
 
@@ -58,7 +57,6 @@ def frame(sim, seq, step, change=None):
     return f
 
 
-@case
 def test_input_of_every_bad_kind_is_stopped_or_repaired_and_counted():
     sim = ScriptedSim(["--seed", "5"])
     seq, step = 0, 0
@@ -95,7 +93,6 @@ def test_input_of_every_bad_kind_is_stopped_or_repaired_and_counted():
     assert sim.stderr.rstrip().splitlines()[-1].startswith("it2nav: counters:"), sim.stderr
 
 
-@case
 def test_input_repeated_delayed_and_dropped_frames_never_learn_twice():
     sim = ScriptedSim(["--seed", "5"])
     # (step, what the firmware must make of it): a repeat of step 3 under a

@@ -1,22 +1,20 @@
 """Software-in-the-loop tests of it2sim: a scripted controller drives the
-simulator over LCM on small maps (tests/sil/maps/).
-
-Prints CMocka-like summary lines so scripts/run-tests counts each case.
-Usage: run_sil.py [-j N] [SUBSTRING...]   (run only cases whose name holds one)
+simulator over LCM on small maps (tests/sil/maps/). A pytest suite with
+the *_cases.py beside it; build/host/tests/sil-tests runs them all.
 """
 import math
 import os
 import re
 import subprocess
-import sys
 import time
 
-from runner import case, main, near, port
+from pytest import approx
+
 from silkit import (BEAMS, DT, MAPS, RADIUS, RANGE, ROOT, Cmd, beam_angle, check_map,
-                    clearance, expected_ranges, load, run_sim, solvable, wheels)
+                    clearance, expected_ranges, load, port, run_sim, solvable, wheels)
 
 
-def test_map(name):
+def map_path(name):
     return os.path.join(MAPS, name)
 
 
@@ -31,10 +29,9 @@ def straight(v):
 
 # --- episodes, collisions, goals ----------------------------------------
 
-@case
 def test_collision_with_wall_sets_flag_ends_episode_and_resets_to_start():
-    m = load(test_map("wall-ahead.json"))  # facing the x = 0 wall, surface 2.833 m away
-    run = run_sim(test_map("wall-ahead.json"), port(), straight(1.0),
+    m = load(map_path("wall-ahead.json"))  # facing the x = 0 wall, surface 2.833 m away
+    run = run_sim(map_path("wall-ahead.json"), port(), straight(1.0),
                   ["--episodes", "1", "--quiet"], out=True)
     no_errors(run)
     ep0 = run.episode_frames(0)
@@ -50,16 +47,15 @@ def test_collision_with_wall_sets_flag_ends_episode_and_resets_to_start():
     first = run.episode_frames(1)[0]
     p = run.pose_for(first.seq)
     assert first.step == 0 and not first.collision
-    near(p.x_m, m["start"]["x"], 1e-5, "reset x")
-    near(p.y_m, m["start"]["y"], 1e-5, "reset y")
+    assert p.x_m == approx(m["start"]["x"], abs=1e-5), "reset x"
+    assert p.y_m == approx(m["start"]["y"], abs=1e-5), "reset y"
     assert run.out["episodes"][0]["outcome"] == "collision"
     assert run.out["episodes"][0]["steps"] == 29
 
 
-@case
 def test_fast_robot_does_not_pass_through_a_thin_wall():
     # 0.5 m per step against a 0.1 m wall at x = 3: sub-steps catch it.
-    run = run_sim(test_map("thin-wall.json"), port(), straight(5.0),
+    run = run_sim(map_path("thin-wall.json"), port(), straight(5.0),
                   ["--episodes", "0", "--quiet"])
     no_errors(run)
     last = run.episode_frames(0)[-1]
@@ -77,9 +73,8 @@ def steer_to_goal(f):
     return Cmd(*wheels(1.0, 0.0))
 
 
-@case
 def test_turning_toward_the_goal_and_driving_reaches_it():
-    run = run_sim(test_map("goal-north.json"), port(), steer_to_goal,
+    run = run_sim(map_path("goal-north.json"), port(), steer_to_goal,
                   ["--episodes", "1", "--quiet"], out=True)
     no_errors(run)
     for ep in (0, 1):
@@ -94,34 +89,32 @@ def test_turning_toward_the_goal_and_driving_reaches_it():
     assert [(e.episode, e.eval, e.steps) for e in goal_events] == [(0, 0, 30), (1, 1, 30)]
 
 
-@case
 def test_episode_times_out_at_max_steps():
-    run = run_sim(test_map("lane.json"), port(), None,
+    run = run_sim(map_path("lane.json"), port(), None,
                   ["--episodes", "1", "--max-steps", "5", "--quiet"], out=True)
     no_errors(run)
     ep0 = run.episode_frames(0)
     assert [f.step for f in ep0] == [0, 1, 2, 3, 4, 5]
     assert (ep0[-1].collision, ep0[-1].goal_reached, ep0[-1].timeout) == (0, 0, 1)
     assert [(e.kind, e.steps) for e in run.events if e.episode == 0] == [(0, 0), (3, 5)]
-    near(run.events[1].sim_time_s, 0.5, 1e-6, "sim_time_s")
+    assert run.events[1].sim_time_s == approx(0.5, abs=1e-6), "sim_time_s"
     assert run.out["episodes"][0]["outcome"] == "timeout"
 
 
-@case
 def test_episode_reward_sums_the_rewards_answering_frames_1_to_steps():
     # The answer to step 0 carries no transition's reward: 100 must not count.
     def policy(f):
         return Cmd(0.0, 0.0, reward=100.0 if f.step == 0 else 0.25 * f.step)
-    run = run_sim(test_map("lane.json"), port(), policy,
+    run = run_sim(map_path("lane.json"), port(), policy,
                   ["--episodes", "2", "--max-steps", "4", "--quiet"], out=True)
     no_errors(run)
     want = 0.25 * (1 + 2 + 3 + 4)
     ends = [e for e in run.events if e.kind != 0]
     assert len(ends) == 3
     for e in ends:
-        near(e.reward, want, 1e-6, "event reward")
+        assert e.reward == approx(want, abs=1e-6), "event reward"
     for ep in run.out["episodes"]:
-        near(ep["reward"], want, 1e-6, "--out reward")
+        assert ep["reward"] == approx(want, abs=1e-6), "--out reward"
 
 
 # --- sensors ------------------------------------------------------------
@@ -129,37 +122,33 @@ def test_episode_reward_sums_the_rewards_answering_frames_1_to_steps():
 def first_frame(map_name, origin="surface"):
     """The first frame on map_name; the geometry cases measure from the
     body surface, which keeps a beam's range apart from the centre's."""
-    run = run_sim(test_map(map_name), port(), None,
+    run = run_sim(map_path(map_name), port(), None,
                   ["--episodes", "0", "--max-steps", "1", "--quiet", "--range-origin", origin])
     no_errors(run)
     return run, run.unique_frames()[0]
 
 
-@case
 def test_front_beam_reads_the_wall_distance_minus_the_radius():
     _, f = first_frame("beams-room.json")  # centre 4 m from the x = 10 wall
-    near(f.ranges_m[7], 4.0 - RADIUS, 1e-4, "front beam")
-    near(f.ranges_m[0], 2.0 - RADIUS, 1e-4, "right beam")
-    near(f.ranges_m[14], 2.0 - RADIUS, 1e-4, "left beam")
-    near(f.range_max_m, RANGE, 0, "range_max_m")
+    assert f.ranges_m[7] == approx(4.0 - RADIUS, abs=1e-4), "front beam"
+    assert f.ranges_m[0] == approx(2.0 - RADIUS, abs=1e-4), "right beam"
+    assert f.ranges_m[14] == approx(2.0 - RADIUS, abs=1e-4), "left beam"
+    assert f.range_max_m == RANGE, "range_max_m"
 
 
-@case
 def test_range_origin_centre_reads_the_wall_distance_from_the_centre():
     _, f = first_frame("beams-room.json", "centre")
-    near(f.ranges_m[7], 4.0, 1e-4, "front beam")
-    near(f.ranges_m[0], 2.0, 1e-4, "right beam")
+    assert f.ranges_m[7] == approx(4.0, abs=1e-4), "front beam"
+    assert f.ranges_m[0] == approx(2.0, abs=1e-4), "right beam"
 
 
-@case
 def test_ranges_are_measured_from_the_centre_by_default():
-    run = run_sim(test_map("beams-room.json"), port(), None,
+    run = run_sim(map_path("beams-room.json"), port(), None,
                   ["--episodes", "0", "--max-steps", "1", "--quiet"])
     no_errors(run)
-    near(run.unique_frames()[0].ranges_m[7], 4.0, 1e-4, "front beam")
+    assert run.unique_frames()[0].ranges_m[7] == approx(4.0, abs=1e-4), "front beam"
 
 
-@case
 def test_bad_range_origin_is_a_usage_error():
     from silkit import IT2SIM
     p = subprocess.run([IT2SIM, "--map", "maps/default.json", "--range-origin", "top"],
@@ -167,48 +156,44 @@ def test_bad_range_origin_is_a_usage_error():
     assert p.returncode == 2 and "--range-origin needs surface or centre" in p.stderr, p.stderr
 
 
-@case
 def test_every_beam_matches_geometry_computed_by_hand():
     for name in ("beams-room.json", "beams-heading.json", "beams-shapes.json"):
-        m = load(test_map(name))
+        m = load(map_path(name))
         _, f = first_frame(name)
         want = expected_ranges(m, (m["start"]["x"], m["start"]["y"], m["start"].get("theta", 0)))
         for i in range(BEAMS):
-            near(f.ranges_m[i], want[i], 2e-4, "%s beam %d" % (name, i))
+            assert f.ranges_m[i] == approx(want[i], abs=2e-4), "%s beam %d" % (name, i)
 
 
-@case
 def test_beams_are_relative_to_the_heading_rightmost_first():
     _, f = first_frame("beams-heading.json")  # at (1, 3) facing +y in a 4 x 10 room
-    near(f.ranges_m[0], 4.0 - 1.0 - RADIUS, 1e-4, "beam 0 points at +x")
-    near(f.ranges_m[14], 1.0 - RADIUS, 1e-4, "beam 14 points at -x")
-    near(f.ranges_m[7], RANGE, 1e-6, "front beam is clipped to D")
+    assert f.ranges_m[0] == approx(4.0 - 1.0 - RADIUS, abs=1e-4), "beam 0 points at +x"
+    assert f.ranges_m[14] == approx(1.0 - RADIUS, abs=1e-4), "beam 14 points at -x"
+    assert f.ranges_m[7] == approx(RANGE, abs=1e-6), "front beam is clipped to D"
 
 
-@case
 def test_ranges_of_obstacles_are_measured_from_the_body_surface():
     _, f = first_frame("beams-shapes.json")  # circle r 0.5 centred 2 m ahead
-    near(f.ranges_m[7], 2.0 - 0.5 - RADIUS, 1e-4, "front beam to the circle")
-    near(f.ranges_m[14], 2.0 - 0.2 - RADIUS, 1e-4, "left beam to the box face at y = 6.8")
-    near(f.ranges_m[0], 5.0 - RADIUS, 1e-4, "right beam to the wall")
+    assert f.ranges_m[7] == approx(2.0 - 0.5 - RADIUS, abs=1e-4), "front beam to the circle"
+    assert f.ranges_m[14] == approx(2.0 - 0.2 - RADIUS, abs=1e-4), \
+        "left beam to the box face at y = 6.8"
+    assert f.ranges_m[0] == approx(5.0 - RADIUS, abs=1e-4), "right beam to the wall"
 
 
-@case
 def test_goal_distance_and_bearing_are_relative_to_the_body():
-    m = load(test_map("beams-heading.json"))
+    m = load(map_path("beams-heading.json"))
     _, f = first_frame("beams-heading.json")
     dx, dy = m["goal"]["x"] - m["start"]["x"], m["goal"]["y"] - m["start"]["y"]
-    near(f.goal_dist_m, math.hypot(dx, dy), 1e-5, "goal_dist_m")
+    assert f.goal_dist_m == approx(math.hypot(dx, dy), abs=1e-5), "goal_dist_m"
     want = math.atan2(dy, dx) - m["start"]["theta"]  # goal ahead and to the right
-    near(f.goal_angle_rad, want, 1e-5, "goal_angle_rad")
+    assert f.goal_angle_rad == approx(want, abs=1e-5), "goal_angle_rad"
     assert f.goal_angle_rad < 0
 
 
-@case
 def test_noise_stays_within_the_fraction_and_varies():
-    m = load(test_map("beams-room.json"))
+    m = load(map_path("beams-room.json"))
     want = expected_ranges(m, (6.0, 2.0, 0.0))
-    run = run_sim(test_map("beams-room.json"), port(), None,
+    run = run_sim(map_path("beams-room.json"), port(), None,
                   ["--episodes", "0", "--max-steps", "20", "--noise", "0.05", "--quiet",
                    "--range-origin", "surface"])
     no_errors(run)
@@ -220,45 +205,43 @@ def test_noise_stays_within_the_fraction_and_varies():
 
 # --- kinematics ---------------------------------------------------------
 
-@case
 def test_plus_30_deg_action_turns_the_body_30_deg_along_the_exact_arc():
     v, omega = 0.4, math.radians(30) / DT
-    run = run_sim(test_map("beams-room.json"), port(), lambda f: Cmd(*wheels(v, omega)),
+    run = run_sim(map_path("beams-room.json"), port(), lambda f: Cmd(*wheels(v, omega)),
                   ["--episodes", "0", "--max-steps", "2", "--quiet"])
     no_errors(run)
     frames = run.unique_frames()
     p0, p1, p2 = (run.pose_for(f.seq) for f in frames[:3])
-    near(p1.theta_rad - p0.theta_rad, math.radians(30), 1e-5, "turn in one step")
-    near(p2.theta_rad - p1.theta_rad, math.radians(30), 1e-5, "turn in the next step")
+    assert p1.theta_rad - p0.theta_rad == approx(math.radians(30), abs=1e-5), "turn in one step"
+    assert p2.theta_rad - p1.theta_rad == approx(math.radians(30), abs=1e-5), \
+        "turn in the next step"
     r = v / omega
-    near(p1.x_m, p0.x_m + r * math.sin(math.radians(30)), 1e-5, "arc x")
-    near(p1.y_m, p0.y_m + r * (1 - math.cos(math.radians(30))), 1e-5, "arc y")
-    near(p1.v_mps, v, 1e-6, "v_mps")
-    near(p1.omega_radps, omega, 1e-4, "omega_radps")
+    assert p1.x_m == approx(p0.x_m + r * math.sin(math.radians(30)), abs=1e-5), "arc x"
+    assert p1.y_m == approx(p0.y_m + r * (1 - math.cos(math.radians(30))), abs=1e-5), "arc y"
+    assert p1.v_mps == approx(v, abs=1e-6), "v_mps"
+    assert p1.omega_radps == approx(omega, abs=1e-4), "omega_radps"
 
 
-@case
 def test_bad_wheel_speeds_are_a_stop_reported_once():
     def policy(f):
         if f.step in (1, 2):
             return Cmd(float("nan"), 20.0)
         return Cmd(1.0, 1.0)
-    run = run_sim(test_map("lane.json"), port(), policy,
+    run = run_sim(map_path("lane.json"), port(), policy,
                   ["--episodes", "0", "--max-steps", "4", "--quiet"])
     no_errors(run)
     xs = [run.pose_for(f.seq).x_m for f in run.unique_frames()[:5]]
-    near(xs[2] - xs[1], 0.0, 1e-9, "stopped on the first bad command")
-    near(xs[3] - xs[2], 0.0, 1e-9, "stopped on the second bad command")
-    near(xs[1] - xs[0], 0.1, 1e-5, "moved on a good command")
+    assert xs[2] - xs[1] == approx(0.0, abs=1e-9), "stopped on the first bad command"
+    assert xs[3] - xs[2] == approx(0.0, abs=1e-9), "stopped on the second bad command"
+    assert xs[1] - xs[0] == approx(0.1, abs=1e-5), "moved on a good command"
     assert run.stderr.count("wheel speeds") == 1, run.stderr
     assert "2 bad wheel speed" in run.stderr, run.stderr
 
 
-@case
 def test_undecodable_commands_are_dropped_and_reported_once():
     def noise(lc, f):
         lc.publish("IT2_MOTORS", b"not a motor command")
-    run = run_sim(test_map("lane.json"), port(), straight(1.0),
+    run = run_sim(map_path("lane.json"), port(), straight(1.0),
                   ["--episodes", "0", "--max-steps", "3", "--quiet"], extra=noise)
     no_errors(run)
     assert len(run.unique_frames()) == 5  # steps 0..3 and the done frame
@@ -266,12 +249,11 @@ def test_undecodable_commands_are_dropped_and_reported_once():
     assert "4 undecodable" in run.stderr, run.stderr
 
 
-@case
 def test_commands_for_other_seqs_are_ignored():
     # A wrong-seq command to drive comes first; the right one says stop.
     def policy(f):
         return [Cmd(1.0, 1.0, seq=f.seq + 1000), Cmd(1.0, 1.0, seq=f.seq - 1), Cmd(0.0, 0.0)]
-    run = run_sim(test_map("lane.json"), port(), policy,
+    run = run_sim(map_path("lane.json"), port(), policy,
                   ["--episodes", "0", "--max-steps", "3", "--quiet"])
     no_errors(run)
     xs = {round(run.pose_for(f.seq).x_m, 6) for f in run.unique_frames()}
@@ -280,9 +262,8 @@ def test_commands_for_other_seqs_are_ignored():
 
 # --- the lockstep protocol ----------------------------------------------
 
-@case
 def test_seq_rises_by_one_and_utime_counts_simulated_steps():
-    run = run_sim(test_map("lane.json"), port(), straight(1.0),
+    run = run_sim(map_path("lane.json"), port(), straight(1.0),
                   ["--episodes", "2", "--max-steps", "3", "--quiet"])
     no_errors(run)
     frames = run.unique_frames()
@@ -296,9 +277,8 @@ def test_seq_rises_by_one_and_utime_counts_simulated_steps():
     assert {p.seq for p in run.poses} == {f.seq for f in frames}, "a pose with every frame"
 
 
-@case
 def test_eval_episode_is_flagged_and_followed_by_three_done_frames():
-    run = run_sim(test_map("lane.json"), port(), straight(1.0),
+    run = run_sim(map_path("lane.json"), port(), straight(1.0),
                   ["--episodes", "2", "--max-steps", "3", "--quiet"])
     no_errors(run)
     frames = [f for f in run.unique_frames() if not f.done]
@@ -310,7 +290,6 @@ def test_eval_episode_is_flagged_and_followed_by_three_done_frames():
     assert [(e.kind, e.episode, e.eval) for e in run.events][-2:] == [(0, 2, 1), (3, 2, 1)]
 
 
-@case
 def test_a_dropped_answer_is_recovered_by_the_resend():
     ignored = []
 
@@ -319,7 +298,7 @@ def test_a_dropped_answer_is_recovered_by_the_resend():
             ignored.append(time.monotonic())
             return None  # as if the command was lost
         return Cmd(*wheels(1.0, 0.0))
-    run = run_sim(test_map("lane.json"), port(), policy,
+    run = run_sim(map_path("lane.json"), port(), policy,
                   ["--episodes", "0", "--max-steps", "3", "--quiet"])
     no_errors(run)
     zero = [i for i, f in enumerate(run.frames) if f.seq == 0]
@@ -328,21 +307,19 @@ def test_a_dropped_answer_is_recovered_by_the_resend():
     assert [f.step for f in run.unique_frames()] == [0, 1, 2, 3, 3]
 
 
-@case
 def test_repeated_answers_do_not_move_the_robot_twice():
     def policy(f):
         return [Cmd(*wheels(1.0, 0.0))] * 3  # the same answer three times
-    run = run_sim(test_map("lane.json"), port(), policy,
+    run = run_sim(map_path("lane.json"), port(), policy,
                   ["--episodes", "0", "--max-steps", "3", "--quiet"])
     no_errors(run)
     xs = [run.pose_for(f.seq).x_m for f in run.unique_frames()[:4]]
     for a, b in zip(xs, xs[1:]):
-        near(b - a, 0.1, 1e-5, "one step per frame")
+        assert b - a == approx(0.1, abs=1e-5), "one step per frame"
 
 
-@case
 def test_silent_controller_makes_the_sim_exit_3_with_its_error_line():
-    run = run_sim(test_map("lane.json"), port(), lambda f: Cmd() if f.seq < 5 else None,
+    run = run_sim(map_path("lane.json"), port(), lambda f: Cmd() if f.seq < 5 else None,
                   ["--episodes", "3", "--max-steps", "3", "--peer-timeout", "1", "--quiet"],
                   out=True)
     assert run.returncode == 3, (run.returncode, run.stderr)
@@ -353,9 +330,8 @@ def test_silent_controller_makes_the_sim_exit_3_with_its_error_line():
     assert [e["index"] for e in run.out["episodes"]] == [0], run.out["episodes"]
 
 
-@case
 def test_realtime_paces_one_step_per_dt():
-    run = run_sim(test_map("lane.json"), port(), None,
+    run = run_sim(map_path("lane.json"), port(), None,
                   ["--episodes", "0", "--max-steps", "5", "--realtime", "--quiet"])
     no_errors(run)
     assert run.elapsed >= 0.5, run.elapsed  # 5 moves of 0.1 s
@@ -363,22 +339,21 @@ def test_realtime_paces_one_step_per_dt():
 
 # --- --out --------------------------------------------------------------
 
-@case
 def test_out_records_the_eval_path_length_and_clearance():
-    m = load(test_map("lane.json"))  # 2 m wide lane: the centre line is 0.8 m clear
-    run = run_sim(test_map("lane.json"), port(), steer_to_goal,
+    m = load(map_path("lane.json"))  # 2 m wide lane: the centre line is 0.8 m clear
+    run = run_sim(map_path("lane.json"), port(), steer_to_goal,
                   ["--episodes", "0", "--quiet"], out=True)
     no_errors(run)
     ev = run.out["eval"]
     assert ev["outcome"] == "goal", ev["outcome"]
     assert len(ev["path"]) == ev["steps"] + 1
     assert ev["path"][0] == [m["start"]["x"], m["start"]["y"]]
-    near(ev["path_length_m"], sum(math.dist(a, b) for a, b in zip(ev["path"], ev["path"][1:])),
-         1e-4, "path length")
-    near(ev["min_clearance_m"], min(clearance(m, p) for p in ev["path"]) - RADIUS, 1e-4,
-         "min clearance")
-    near(ev["min_clearance_m"], 0.8, 1e-5, "min clearance")
-    assert run.out["map"] == test_map("lane.json") and run.out["complete"] is True
+    length = sum(math.dist(a, b) for a, b in zip(ev["path"], ev["path"][1:]))
+    assert ev["path_length_m"] == approx(length, abs=1e-4), "path length"
+    clear = min(clearance(m, p) for p in ev["path"]) - RADIUS
+    assert ev["min_clearance_m"] == approx(clear, abs=1e-4), "min clearance"
+    assert ev["min_clearance_m"] == approx(0.8, abs=1e-5), "min clearance"
+    assert run.out["map"] == map_path("lane.json") and run.out["complete"] is True
 
 
 def wall_follower(f):
@@ -388,7 +363,6 @@ def wall_follower(f):
     return Cmd(*wheels(0.6, omega), reward=f.ranges_m[7])
 
 
-@case
 def test_same_seed_gives_identical_out_bytes_with_noise_on():
     args = ["--episodes", "3", "--max-steps", "150", "--noise", "0.05", "--quiet"]
     a = run_sim(os.path.join(ROOT, "maps", "default.json"), port(), wall_follower,
@@ -403,9 +377,8 @@ def test_same_seed_gives_identical_out_bytes_with_noise_on():
     assert a.out_bytes != c.out_bytes, "the seed does not reach the noise"
 
 
-@case
 def test_progress_line_per_episode_unless_quiet():
-    run = run_sim(test_map("lane.json"), port(), None, ["--episodes", "2", "--max-steps", "2"])
+    run = run_sim(map_path("lane.json"), port(), None, ["--episodes", "2", "--max-steps", "2"])
     no_errors(run)
     lines = run.stdout.splitlines()
     assert len(lines) == 3, lines
@@ -481,29 +454,27 @@ def bad_map_case(name, where, reason):
     return fn
 
 
+# One case per file, under its own name (pytest collects the module's names).
 for _name, (_where, _reason) in BAD_MAPS.items():
-    case(bad_map_case(_name, _where, _reason))
+    _case = bad_map_case(_name, _where, _reason)
+    globals()[_case.__name__] = _case
 
 
-@case
 def test_every_bad_map_file_has_a_case():
     files = {f for f in os.listdir(BAD_DIR) if f.endswith(".json")}
     assert files == set(BAD_MAPS), files.symmetric_difference(BAD_MAPS)
 
 
-@case
 def test_missing_map_file_is_refused():
     rc, _, err = check_map("no/such/map.json")
     assert rc == 2 and err.startswith("error: no/such/map.json: cannot open"), (rc, err)
 
 
-@case
 def test_bad_map_stops_a_run_before_lcm():
     run = run_sim(os.path.join(BAD_DIR, "missing-goal.json"), port(), None, ["--episodes", "1"])
     assert run.returncode == 2 and run.frames == [], (run.returncode, len(run.frames))
 
 
-@case
 def test_unknown_option_is_a_usage_error():
     import subprocess
     from silkit import IT2SIM
@@ -526,23 +497,10 @@ def shipped_case(name):
 
 
 for _name in SHIPPED:
-    case(shipped_case(_name))
+    _case = shipped_case(_name)
+    globals()[_case.__name__] = _case
 
 
-@case
 def test_the_paper_maps_are_shipped():
     want = {"default.json", "corridor.json", "cluttered.json", "u-trap.json", "narrow-gap.json"}
     assert want <= set(SHIPPED), want - set(SHIPPED)
-
-
-# --- the controller's cases, then the runner ----------------------------
-
-import ctl_cases  # noqa: E402,F401  (registers its cases)
-import input_cases  # noqa: E402,F401  (registers its cases)
-import bus_cases  # noqa: E402,F401  (the shared bus: run id, CRC, hostile publisher)
-import uncertainty_cases  # noqa: E402,F401  (--dropout, --actuator-noise beside --noise)
-import select_cases  # noqa: E402,F401  (periodic evaluations, policy selection)
-import auth_cases  # noqa: E402,F401  (message authentication: forgers, replays, the key)
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -7,7 +7,6 @@ import subprocess
 import sys
 import tempfile
 
-from runner import case
 from silkit import ROOT
 
 EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
@@ -30,7 +29,6 @@ def params(out):
         return f.read()
 
 
-@case
 def test_eval_every_k_evaluates_after_every_kth_episode_and_leaves_training_byte_identical():
     errors = ("--actuator-noise", "0.1", "--dropout", "0.05")  # every stream of the simulator
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
@@ -46,7 +44,6 @@ def test_eval_every_k_evaluates_after_every_kth_episode_and_leaves_training_byte
             assert e["outcome"] in ("goal", "collision", "timeout") and 1 <= e["steps"] <= 2000
 
 
-@case
 def test_an_evaluation_does_not_depend_on_how_many_came_before():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         every = run(a, 6, "--eval-every", "1")["evals"]
@@ -54,7 +51,6 @@ def test_an_evaluation_does_not_depend_on_how_many_came_before():
         assert [e for e in every if e["after_episode"] % 3 == 0] == third, (every, third)
 
 
-@case
 def test_with_select_best_the_saved_parameters_are_the_best_evaluations():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         r = run(a, 6, "--eval-every", "1", "--select-best", seed=3)
@@ -67,7 +63,6 @@ def test_with_select_best_the_saved_parameters_are_the_best_evaluations():
         assert params(a) == params(b)
 
 
-@case
 def test_random_evaluations_change_the_evaluations_only():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         greedy = run(a, 4, "--eval-every", "1")
@@ -77,7 +72,6 @@ def test_random_evaluations_change_the_evaluations_only():
         assert rand["evals"] != greedy["evals"] and rand["eval"] != greedy["eval"]
 
 
-@case
 def test_a_bad_eval_every_is_refused_before_anything_starts():
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")

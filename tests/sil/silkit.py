@@ -9,6 +9,8 @@ done frame. The run is keyed as it2 run keys one: a fresh 32-byte
 key in a 0600 file handed to it2sim --key-file; the kit signs with it and
 drops what it did not sign (run_sim(key=False): it2sim --insecure).
 """
+import atexit
+import fcntl
 import json
 import math
 import os
@@ -34,6 +36,45 @@ RANGE = robot.RANGE_MAX_M
 BEAMS = robot.BEAMS
 GOAL_RADIUS = robot.GOAL_RADIUS_M
 beam_angle = robot.beam_angle
+
+
+# A fresh block of ports per run: two runs of this suite at once (two
+# engineers' `make test`) must not hear each other, and LCM's multicast
+# sockets are told apart by port alone. IT2_SIL_PORT fixes the base. The
+# blocks stay below Linux's ephemeral ports (32768 up), which any process's
+# socket may hold and so fail LCM's bind ("Address already in use").
+# pytest's first process draws the block (claim_ports) and hands it to its
+# workers (pytest-xdist) in the environment, with a counter file: every
+# port of the run goes to one case only, whichever worker runs it.
+PORT_BLOCK = 100
+
+
+def claim_ports():
+    """Draws the run's block (unless IT2_SIL_PORT gives it) and creates its
+    counter; returns the block's first port and the counter's path."""
+    from it2lab.common import lcm_url as urls
+    blocks = (urls.PORT_HIGH + 1 - urls.PORT_LOW) // PORT_BLOCK
+    base = int(os.environ.get("IT2_SIL_PORT") or
+               urls.PORT_LOW + int.from_bytes(os.urandom(2), "little") % blocks * PORT_BLOCK)
+    fd, path = tempfile.mkstemp(prefix="it2-sil-ports-")
+    os.close(fd)
+    os.environ["IT2_SIL_PORT"] = str(base)
+    os.environ["IT2_SIL_PORT_FILE"] = path
+    return base, path
+
+
+def port():
+    """The run's next unused port."""
+    if "IT2_SIL_PORT_FILE" not in os.environ:   # outside pytest
+        atexit.register(os.unlink, claim_ports()[1])
+    with open(os.environ["IT2_SIL_PORT_FILE"], "r+") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)      # the workers' calls one at a time
+        n = int(f.read() or "0")
+        assert n < PORT_BLOCK, "the run used all %d ports of its block" % PORT_BLOCK
+        f.seek(0)
+        f.truncate()
+        f.write(str(n + 1))
+    return int(os.environ["IT2_SIL_PORT"]) + n
 
 
 def lcm_url(port):

@@ -6,7 +6,7 @@ import json
 import os
 import subprocess
 
-from runner import case, port
+from silkit import port
 from silkit import (BEAMS, IT2SIM, MAPS, RANGE, ROOT, WHEEL_BASE, Cmd, expected_ranges,
                     load, run_sim, wheels)
 
@@ -41,13 +41,11 @@ def driven_poses(args, v=1.0, steps=20):
 
 # --- dropout ---------------------------------------------------------------
 
-@case
 def test_dropout_1_reads_every_beam_at_exactly_d():
     frames = standing_ranges(["--dropout", "1"])
     assert frames and all(r == RANGE for f in frames for r in f), frames[0]
 
 
-@case
 def test_dropout_reads_either_d_or_the_true_range_about_p_of_the_time():
     want = expected_ranges(load(ROOM), (6.0, 2.0, 0.0))
     assert max(want) < RANGE - 0.1, "a beam that reads D anyway tells nothing"
@@ -59,13 +57,11 @@ def test_dropout_reads_either_d_or_the_true_range_about_p_of_the_time():
     assert 58 <= dropped <= 122, dropped
 
 
-@case
 def test_dropout_0_gives_the_bytes_of_no_dropout():
     assert standing_ranges(["--noise", "0.05", "--dropout", "0"]) == \
         standing_ranges(["--noise", "0.05"])
 
 
-@case
 def test_dropout_leaves_the_range_noise_of_the_other_beams_as_it_was():
     noisy = standing_ranges(["--noise", "0.05", "--seed", "4"])
     both = standing_ranges(["--noise", "0.05", "--dropout", "0.3", "--seed", "4"])
@@ -74,7 +70,6 @@ def test_dropout_leaves_the_range_noise_of_the_other_beams_as_it_was():
     assert all(a == b for a, b in kept), "dropout shifted the noise draws"
 
 
-@case
 def test_a_dropped_beam_reads_exactly_d_also_where_the_noise_went_past_it():
     # From the centre every beam sees 2..4.5 m: noise of +-40 % reads up to 6.3 m.
     args = ["--noise", "0.4", "--range-origin", "centre", "--seed", "2"]
@@ -88,12 +83,10 @@ def test_a_dropped_beam_reads_exactly_d_also_where_the_noise_went_past_it():
 
 # --- actuator noise --------------------------------------------------------
 
-@case
 def test_actuator_noise_0_drives_the_commanded_path_byte_for_byte():
     assert driven_poses(["--actuator-noise", "0"]) == driven_poses([])
 
 
-@case
 def test_actuator_noise_scales_each_wheel_by_its_own_factor_within_the_fraction():
     moves = driven_poses(["--actuator-noise", "0.1"])
     left = [v - w * WHEEL_BASE / 2 for _, _, _, v, w in moves]
@@ -104,14 +97,12 @@ def test_actuator_noise_scales_each_wheel_by_its_own_factor_within_the_fraction(
     assert any(abs(a - b) > 1e-3 for a, b in zip(left, right)), "one factor for both wheels"
 
 
-@case
 def test_actuator_noise_changes_the_path():
     plain, noisy = driven_poses([]), driven_poses(["--actuator-noise", "0.1"])
     assert all(abs(p[1] - 1.0) < 1e-5 for p in plain), "the plain run is not straight"
     assert max(abs(p[1] - 1.0) for p in noisy) > 0.01, "the noisy run did not veer"
 
 
-@case
 def test_actuator_noise_leaves_the_range_noise_as_it_was():
     # Standing still, the wheels turn at 0 whatever the factors: any change
     # in the ranges would be the noise stream shifted by the wheels' draws.
@@ -119,7 +110,6 @@ def test_actuator_noise_leaves_the_range_noise_as_it_was():
         standing_ranges(["--noise", "0.05"])
 
 
-@case
 def test_range_noise_and_dropout_leave_the_wheel_factors_as_they_were():
     # The controller is blind: the path is the wheels' draws alone.
     alone = driven_poses(["--actuator-noise", "0.1", "--seed", "9"])
@@ -137,7 +127,6 @@ def wall_follower(f):
     return Cmd(*wheels(0.6, omega), reward=f.ranges_m[7])
 
 
-@case
 def test_same_seed_gives_identical_out_bytes_with_every_uncertainty_on():
     args = ["--episodes", "3", "--max-steps", "150", "--noise", "0.05", "--dropout", "0.1",
             "--actuator-noise", "0.1", "--quiet"]
@@ -156,7 +145,6 @@ def sim_cli(*args):
                           timeout=10)
 
 
-@case
 def test_print_config_and_list_options_carry_both_uncertainties():
     p = sim_cli("--print-config", "--actuator-noise", "0.15", "--dropout", "0.25")
     assert p.returncode == 0, p.stderr
@@ -178,7 +166,6 @@ BAD_VALUES = [
 ]
 
 
-@case
 def test_bad_uncertainty_values_are_refused_with_one_line_and_exit_2():
     for opt, value, want in BAD_VALUES:
         p = sim_cli("--print-config", opt, value)

@@ -3,13 +3,13 @@ and to a ROS 2 bag (it2 mcap), each read back with its own
 reader (mcap, rosbags), and the live server (it2 foxglove) seen
 by a WebSocket client.
 
-Prints CMocka-like summary lines so scripts/run-tests counts each case.
-Usage: run_viewers.py [SUBSTRING...]
+A pytest suite (build/host/tests/viewers-tests).
 """
 import base64
 import json
 import math
 import os
+import shutil
 import socket
 import struct
 import subprocess
@@ -17,18 +17,23 @@ import sys
 import tempfile
 import time
 
+import pytest
+
+from it2lab import mcap_export as mx
+from it2lab.common import geometry, lcm_url
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(ROOT, "tests", "lib"))
-import cmocka_runner  # noqa: E402
-from it2lab.common import geometry, lcm_url  # noqa: E402
-from it2lab import mcap_export as mx  # noqa: E402
-
 MAP = os.path.join(ROOT, "maps", "default.json")
 TMP = tempfile.mkdtemp(prefix="it2-viewers-")
 LOG = os.path.join(TMP, "run.lcmlog")
-CASES = []
-case = cmocka_runner.collector(CASES)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _tmp():
+    """The recorded run and the converted files, removed after the suite."""
+    yield
+    shutil.rmtree(TMP, True)
 
 
 def recorded():
@@ -60,7 +65,6 @@ def read_mcap(path):
     return names, msgs
 
 
-@case
 def test_the_mcap_file_has_foxgloves_schemas_on_the_five_topics():
     names, _ = read_mcap(converted()[0])
     assert names == {"/scan": "foxglove.LaserScan", "/tf": "foxglove.FrameTransforms",
@@ -68,7 +72,6 @@ def test_the_mcap_file_has_foxgloves_schemas_on_the_five_topics():
                      "/it2/episode": "it2nav.Episode"}, names
 
 
-@case
 def test_no_frame_pose_command_or_event_of_the_log_is_lost():
     run = mx.read_log(recorded())
     _, msgs = read_mcap(converted()[0])
@@ -82,14 +85,12 @@ def test_no_frame_pose_command_or_event_of_the_log_is_lost():
     assert counts["/map"] == 1
 
 
-@case
 def test_timestamps_never_go_back():
     _, msgs = read_mcap(converted()[0])
     times = [t for topic, t, _ in msgs]    # in file order
     assert all(a <= b for a, b in zip(times, times[1:]))
 
 
-@case
 def test_beam_end_points_are_where_the_geometry_module_puts_the_obstacles():
     run = mx.read_log(recorded())
     m = geometry.load_map(MAP)
@@ -105,7 +106,6 @@ def test_beam_end_points_are_where_the_geometry_module_puts_the_obstacles():
     assert checked > 100, checked
 
 
-@case
 def test_the_ros2_bag_reads_back_with_rosbags_and_its_types():
     from rosbags.rosbag2 import Reader
     from rosbags.typesys import Stores, get_typestore
@@ -124,7 +124,6 @@ def test_the_ros2_bag_reads_back_with_rosbags_and_its_types():
         assert scan.header.frame_id == "base_link"
 
 
-@case
 def test_the_foxglove_layout_shows_only_topics_the_file_has():
     import re
     with open(os.path.join(ROOT, "docs", "foxglove-layout.json")) as f:
@@ -136,7 +135,6 @@ def test_the_foxglove_layout_shows_only_topics_the_file_has():
     assert {"/scan", "/map", "/it2/command"} <= used
 
 
-@case
 def test_a_log_without_a_run_is_one_error_line_and_status_1():
     empty = os.path.join(TMP, "empty.lcmlog")
     import lcm
@@ -197,7 +195,6 @@ def ws_send_text(s, text):
     s.sendall(head + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(data)))
 
 
-@case
 def test_a_websocket_client_of_the_live_server_receives_a_laser_scan():
     port = 20000 + int.from_bytes(os.urandom(2), "little") % 10000
     url = lcm_url.private_url()
@@ -235,12 +232,3 @@ def test_a_websocket_client_of_the_live_server_receives_a_laser_scan():
             if p is not None and p.poll() is None:
                 p.terminate()
                 p.wait(timeout=10)
-
-
-def main(argv):
-    import shutil
-    return cmocka_runner.main(CASES, argv, finish=lambda failed: shutil.rmtree(TMP, True))
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

@@ -2,45 +2,34 @@
 it2 replay, it2 render, and it2 watch and it2 spy in an Xvfb
 display of their own, each against a real short run over a private LCM URL.
 
-Prints CMocka-like summary lines so scripts/run-tests counts each case.
-Usage: run_viz.py [SUBSTRING...]   (run only cases whose name holds one)
+A pytest suite (build/host/tests/viz-tests); tests/viz/conftest.py runs
+a case once more when another process held its random port.
 """
 import json
 import math
 import os
-import shutil
 import subprocess
-import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
-import cmocka_runner  # noqa: E402
-from vizkit import (IT2, MAP, TMP, TYPES_JAR, Display, Listener, PortCollision,  # noqa: E402
-                    Recorded, colour_count, content_box, experiment, keep, need,
-                    private_url, stop, tool)
+from pytest import approx
 
-from it2lab.viz import palette as P  # noqa: E402
-from it2lab.viz import runlog, world  # noqa: E402
-
-CASES = []
-case = cmocka_runner.collector(CASES)
-near = cmocka_runner.near
+from it2lab.viz import palette as P
+from it2lab.viz import runlog, world
+from vizkit import (IT2, MAP, TMP, TYPES_JAR, Display, Listener, Recorded, colour_count,
+                    content_box, experiment, keep, need, private_url, stop, tool)
 
 
 # --- geometry -------------------------------------------------------------
 
-@case
 def test_box_corners_turn_counter_clockwise_about_the_centre():
     c = world.box_corners(2.0, 1.0, 2.0, 1.0, math.pi / 2)
     # a quarter turn maps the (-1, -0.5) corner to (0.5, -1) about the centre
     want = [(2.5, 0.0), (2.5, 2.0), (1.5, 2.0), (1.5, 0.0)]
     for (x, y), (wx, wy) in zip(c, want):
-        near(x, wx, 1e-12, "x")
-        near(y, wy, 1e-12, "y")
+        assert x == approx(wx, abs=1e-12), "x"
+        assert y == approx(wy, abs=1e-12), "y"
 
 
-@case
 def test_beam_ends_are_range_plus_radius_from_the_centre_and_flag_free_beams():
     ranges = [1.0] * 15
     ranges[7] = 5.0          # nothing ahead within range
@@ -48,30 +37,28 @@ def test_beam_ends_are_range_plus_radius_from_the_centre_and_flag_free_beams():
     ends = list(world.beam_ends(1.0, 2.0, math.pi / 2, ranges, 5.0, "surface"))
     assert len(ends) == 15
     x, y, hit = ends[7]
-    near(x, 1.0, 1e-12, "front x")
-    near(y, 2.0 + 5.2, 1e-12, "front y")
+    assert x == approx(1.0, abs=1e-12), "front x"
+    assert y == approx(2.0 + 5.2, abs=1e-12), "front y"
     assert not hit
     x, y, hit = ends[0]      # rightmost beam of a robot facing +y points along +x
-    near(x, 1.0 + 5.2, 1e-12, "right x")
+    assert x == approx(1.0 + 5.2, abs=1e-12), "right x"
     assert not hit
     x, y, hit = ends[14]
-    near(x, 1.0 - 1.2, 1e-12, "left x")
-    near(y, 2.0, 1e-12, "left y")
+    assert x == approx(1.0 - 1.2, abs=1e-12), "left x"
+    assert y == approx(2.0, abs=1e-12), "left y"
     assert hit
 
 
-@case
 def test_beam_ends_are_range_from_the_centre_by_default_as_it2sim_measures():
     ranges = [1.0] * 15
     ranges[7] = 5.0
     ends = list(world.beam_ends(1.0, 2.0, math.pi / 2, ranges, 5.0))
-    near(ends[7][1], 2.0 + 5.0, 1e-12, "front y")
+    assert ends[7][1] == approx(2.0 + 5.0, abs=1e-12), "front y"
     assert not ends[7][2]
-    near(ends[14][0], 1.0 - 1.0, 1e-12, "left x")
+    assert ends[14][0] == approx(1.0 - 1.0, abs=1e-12), "left x"
     assert ends[14][2]
 
 
-@case
 def test_view_puts_the_world_origin_bottom_left_with_y_up():
     m = world.load_map(MAP)
     v = world.View.fit(m, 500, margin=10)
@@ -79,7 +66,6 @@ def test_view_puts_the_world_origin_bottom_left_with_y_up():
     assert v.px(0, 0) == (10, 510) and v.px(10, 10) == (510, 10), (v.px(0, 0), v.px(10, 10))
 
 
-@case
 def test_every_shipped_map_loads_with_all_its_obstacles():
     maps = os.path.join(os.path.dirname(MAP))
     names = sorted(f for f in os.listdir(maps) if f.endswith(".json"))
@@ -93,7 +79,6 @@ def test_every_shipped_map_loads_with_all_its_obstacles():
         assert all(s[0] in ("polygon", "circle") for s in m.obstacles), name
 
 
-@case
 def test_a_broken_map_is_a_value_error_naming_the_file():
     bad = os.path.join(TMP, "bad.json")
     with open(bad, "w") as f:
@@ -108,7 +93,6 @@ def test_a_broken_map_is_a_value_error_naming_the_file():
 
 # --- log and replay -------------------------------------------------------
 
-@case
 def test_log_records_every_frame_pose_and_event_of_a_run():
     rec = Recorded.get()
     assert rec.seconds < 25, "recording took %.1f s" % rec.seconds
@@ -130,7 +114,6 @@ def test_log_records_every_frame_pose_and_event_of_a_run():
     assert run.done
 
 
-@case
 def test_logged_eval_path_is_the_simulators_own():
     rec = Recorded.get()
     ev = runlog.read(rec.log).eval_episode()
@@ -141,11 +124,10 @@ def test_logged_eval_path_is_the_simulators_own():
     path = ev.path()
     assert len(path) == len(want["path"]), (len(path), len(want["path"]))
     for (x, y), (wx, wy) in zip(path, want["path"]):   # sim.json keeps 6 digits
-        near(x, wx, 1e-4, "x")
-        near(y, wy, 1e-4, "y")
+        assert x == approx(wx, abs=1e-4), "x"
+        assert y == approx(wy, abs=1e-4), "y"
 
 
-@case
 def test_replay_republishes_every_logged_message():
     # A listener with a deep queue: lcm-logger's (C default) may drop a few
     # of the bursts lcm-logplayer sends when it catches up with the clock.
@@ -162,7 +144,6 @@ def test_replay_republishes_every_logged_message():
     assert dict(lis.counts) == want, (dict(lis.counts), want)
 
 
-@case
 def test_replay_at_half_speed_takes_twice_the_recorded_time():
     rec = Recorded.get()
     run = runlog.read(rec.log)
@@ -175,7 +156,6 @@ def test_replay_at_half_speed_takes_twice_the_recorded_time():
     assert took >= 2 * span * 0.9, "took %.2f s for a %.2f s log at 0.5x" % (took, span)
 
 
-@case
 def test_replay_refuses_a_missing_log_with_one_line():
     p = tool("replay", os.path.join(TMP, "nothing.lcmlog"))
     assert p.returncode == 2, p.returncode
@@ -184,7 +164,6 @@ def test_replay_refuses_a_missing_log_with_one_line():
 
 # --- render ---------------------------------------------------------------
 
-@case
 def test_render_draws_the_map_every_path_and_the_eval_path_highlighted():
     from PIL import Image
     rec = Recorded.get()
@@ -199,7 +178,6 @@ def test_render_draws_the_map_every_path_and_the_eval_path_highlighted():
         assert n >= least, "%s: %d pixels of %s" % (what, n, colour)
 
 
-@case
 def test_render_gif_animates_the_eval_episode_with_robot_and_beams():
     from PIL import Image, ImageSequence
     rec = Recorded.get()
@@ -218,7 +196,6 @@ def test_render_gif_animates_the_eval_episode_with_robot_and_beams():
     assert colour_count(last, P.EVAL, 12) > colour_count(first, P.EVAL, 12), "the path did not grow"
 
 
-@case
 def test_render_gif_of_a_training_episode_by_index():
     rec = Recorded.get()
     gif = os.path.join(TMP, "ep0.gif")
@@ -231,7 +208,6 @@ def test_render_gif_of_a_training_episode_by_index():
     assert p.returncode == 2 and "--episode 99: not in the log" in p.stderr, p.stderr
 
 
-@case
 def test_render_refuses_a_log_without_poses():
     import lcm
     path = os.path.join(TMP, "motors-only.lcmlog")
@@ -271,7 +247,6 @@ def wait_for_window(disp, timeout=10):
     raise AssertionError("no window appeared within %d s" % timeout)
 
 
-@case
 def test_watch_window_shows_map_robot_beams_and_path_of_a_live_run():
     url = private_url()
     with Display() as disp:
@@ -302,7 +277,6 @@ def test_watch_window_shows_map_robot_beams_and_path_of_a_live_run():
     keep(img, "watch.png")
 
 
-@case
 def test_watch_follows_a_replayed_log_and_publishes_nothing():
     rec = Recorded.get()
     run = runlog.read(rec.log)
@@ -329,7 +303,6 @@ def test_watch_follows_a_replayed_log_and_publishes_nothing():
     assert run.counts["IT2_POSE"] // 2 <= poses <= run.counts["IT2_POSE"], (poses, run.counts)
 
 
-@case
 def test_watch_without_a_display_fails_with_one_line():
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
     p = subprocess.run([IT2, "watch",
@@ -350,7 +323,6 @@ def text_bands(img, x0, x1, y0, y1):
     return bands
 
 
-@case
 def test_spy_lists_every_channel_with_the_types_decoded():
     need("java")
     assert os.path.isfile(TYPES_JAR), \
@@ -383,20 +355,3 @@ def test_spy_lists_every_channel_with_the_types_decoded():
     # the header, then IT2_EPISODE, IT2_MOTORS, IT2_POSE, IT2_SENSORS, LCM_SELF_TEST
     assert rows1 - rows0 >= 4, "channel rows: %d before the run, %d after" % (rows0, rows1)
     keep(img, "spy.png")
-
-
-# --- runner -----------------------------------------------------------------
-
-def _finish(failed):
-    if failed:
-        print("logs, screenshots and images kept in %s" % TMP)
-    else:
-        shutil.rmtree(TMP, ignore_errors=True)
-
-
-def main(argv):
-    return cmocka_runner.main(CASES, argv, retry=(PortCollision,), finish=_finish)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

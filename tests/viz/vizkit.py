@@ -52,7 +52,7 @@ def experiment_args(out, episodes=2, seed=1):
 
 class PortCollision(Exception):
     """Another process on this machine holds the random port without
-    SO_REUSEADDR (seen once in many runs): the runner tries the case again
+    SO_REUSEADDR (seen once in many runs): conftest.py runs the case again
     on fresh URLs."""
 
 
