@@ -30,11 +30,13 @@
 
 #define WHO "it2inproc"
 
-static int usage(void)
+static int usage(FILE *to, int status)
 {
-    fprintf(stderr, "usage: " WHO " SIMULATOR-OPTIONS -- CONTROLLER-OPTIONS\n"
-            "  (it2sim --help and it2nav run --help list them)\n");
-    return 2;
+    fprintf(to, "usage: " WHO " SIMULATOR-OPTIONS -- CONTROLLER-OPTIONS\n"
+            "  (it2sim --help and it2nav run --help list them)\n"
+            "exit status: 0 done, 1 a failure (parameters, the record), 2 bad usage, "
+            "option or map\n");
+    return status;
 }
 
 static int split_at_dashes(int argc, char **argv)
@@ -74,9 +76,12 @@ static int run(struct it2_app *app, it2sim_handle *sim, const struct run_opts *o
 
 int main(int argc, char **argv)
 {
+    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+        return usage(stdout, 0);
+    }
     int k = split_at_dashes(argc, argv);
     if (k < 0) {
-        return usage();
+        return usage(stderr, 2);
     }
     /* The controller's options are `it2nav run`'s, and its errors say so. */
     char run_word[] = "run";

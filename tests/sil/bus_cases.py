@@ -222,8 +222,10 @@ def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_a
     with tempfile.TemporaryDirectory() as tmp:
         errs = [open(os.path.join(tmp, "ctl%d" % i), "w+") for i in (0, 1)]
         key = write_key(os.path.join(tmp, "key"))   # both hold the run's key
+        # --verbose: the counters line, which names the loser's claim
         ctls = [subprocess.Popen([IT2NAV, "run", "--lcm", url, "--key-file", key, "--timeout",
-                                  "2"], stdout=subprocess.DEVNULL, stderr=e) for e in errs]
+                                  "2", "--verbose"], stdout=subprocess.DEVNULL, stderr=e)
+                for e in errs]
         # Both must hear the call: one that subscribes after the first claim
         # never sees it, never claims, and the race is not tested.
         wait_listening([c.pid for c in ctls], p)

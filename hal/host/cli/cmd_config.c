@@ -48,7 +48,7 @@ static int check_params(const struct run_opts *o)
                 it2_algo_name((enum it2_algo)o->run.algo));
         return 2;
     }
-    uint8_t have[IT2_BLOB_HEADER] = { 0 }, want[IT2_BLOB_HEADER];
+    uint8_t have[IT2_BLOB_HEADER] = { 0 };
     FILE *f = fopen(o->params_in, "rb");
     if (!f) {
         fprintf(stderr, "error: it2nav config: --params-in: %s: %s\n", o->params_in,
@@ -60,6 +60,7 @@ static int check_params(const struct run_opts *o)
     int err = run_app_load(&app, o->params_in);
     if (err == IT2_E_VERSION && n == sizeof have) {
         const struct it2_model *m = &app.agent.model;
+        uint8_t want[IT2_BLOB_HEADER];
         it2_blob_header(m->algo, m->params_size, want);
         char a[96], b[96];
         describe(have, a, sizeof a);

@@ -44,9 +44,10 @@ class _Formatter(argparse.RawDescriptionHelpFormatter):
 
 
 class Parser(argparse.ArgumentParser):
-    """An `it2 NAME` parser: `Parser("it2 run", __doc__)`."""
+    """An `it2 NAME` parser: `Parser("it2 run", __doc__)`; a subcommand's
+    parser (add_subparsers) gets its help from add_parser(help=...)."""
 
-    def __init__(self, prog, doc, epilog=None, **kw):
+    def __init__(self, prog, doc="", epilog=None, **kw):
         example, exits = reference(prog)
         parts = [epilog] if epilog else []
         if example:
