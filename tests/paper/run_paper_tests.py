@@ -745,6 +745,35 @@ def test_summary_keeps_settings_apart_in_rows_and_reward_ranges():
 
 
 @case
+def test_the_printed_summary_is_the_compact_table_and_full_prints_summary_md():
+    out = os.path.join(TMP, "fake8")
+    fake_sweep(out)
+    compact, full = io.StringIO(), io.StringIO()
+    sweep.summarize(out, compact)
+    sweep.summarize(out, full, full=True)
+    head = compact.getvalue().splitlines()[0]
+    assert head == ("| map | algo | noise | config | settings | runs | greedy success | "
+                    "greedy steps | path ratio | ratio <= 1.2 | training collisions |"), head
+    with open(os.path.join(out, "summary.md")) as f:
+        md = f.read()
+    assert full.getvalue().startswith(md) and not compact.getvalue().startswith(md)
+    assert "cum. norm. reward" in md and "cum. norm. reward" not in compact.getvalue()
+
+
+@case
+def test_a_summary_cell_of_fewer_than_3_values_shows_the_mean_without_a_t_interval():
+    out = os.path.join(TMP, "fake9")
+    fake_sweep(out)
+    buf = io.StringIO()
+    sweep.summarize(out, buf)
+    row = [r for r in buf.getvalue().splitlines() if "| it2fnn-q |" in r][0].split(" | ")
+    # 2 of 3 greedy runs succeeded: steps and path ratio of 2 values, no
+    # interval; training collisions over all 3 runs keep theirs
+    assert row[7:9] == ["120", "1.200"], row
+    assert row[10].startswith("0.7 [") and row[10].endswith("] |"), row
+
+
+@case
 def test_seed_lists_take_ranges_and_lists_and_refuse_the_rest():
     assert sweep.parse_seeds("1-3,5,7-8") == [1, 2, 3, 5, 7, 8]
     assert sweep.parse_seeds("2,2,1") == [1, 2]

@@ -504,7 +504,7 @@ def _run_jobs(a, cells, keys, jobs, before, todo, engine, out):
 
         with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
             list(pool.map(work, todo))
-    summarize(a.out, out)
+    summarize(a.out, out, full=a.full)
     if failed:
         print("error: sweep: %d of %d runs failed" % (len(failed), total), file=sys.stderr)
     return len(failed)
@@ -694,6 +694,11 @@ def summary_rows(groups):
     return rows
 
 
+# A t interval of fewer than 3 values is wider than it is useful (t = 12.7
+# for 2): the cell shows the mean alone.
+T_INTERVAL_MIN_N = 3
+
+
 def _cell(mean, lo, hi, fmt):
     if mean is None:
         return "-"
@@ -702,31 +707,59 @@ def _cell(mean, lo, hi, fmt):
     return (fmt + " [" + fmt + ", " + fmt + "]") % (mean, lo, hi)
 
 
+def _t_cell(stat, fmt):
+    """The cell of a stats.mean_ci (n, mean, lo, hi)."""
+    n, mean, lo, hi = stat
+    return _cell(mean, lo, hi, fmt) if n >= T_INTERVAL_MIN_N else _cell(mean, None, None, fmt)
+
+
 def _md(text):
     return text.replace("|", "\\|")
 
 
 def summary_markdown(groups):
+    """Every column: DIR/summary.md, and the printed table with --full."""
     head = ("| map | algo | noise | config | settings | runs | first goal episode | never reached | "
             "cum. norm. reward | mean episode reward | greedy success | greedy steps (successful) | "
             "training collisions | path ratio (successful) | ratio <= 1.2 |")
     lines = [head, "|" + "---|" * 15]
     for (key, algo, noise, cid), g in groups:
-        fn, fm, flo, fhi = g["first_goal"]
-        k, rate, slo, shi = g["eval_success"]
-        sn, sm, sl, sh = g["eval_steps"]
+        fn = g["first_goal"][0]
+        sn = g["eval_steps"][0]
         pn = g["path_ratio"][0]
         lines.append("| %s | %s | %g | %s | %s | %d | %s | %d | %s | %s | %s | %s | %s | %s | %s |" % (
             key, algo, noise, cid, _md(g["settings"] or "defaults"), g["runs"],
-            _cell(fm, flo, fhi, "%.1f") + (" (n=%d)" % fn if fn else ""),
+            _t_cell(g["first_goal"], "%.1f") + (" (n=%d)" % fn if fn else ""),
             g["first_goal_never"],
-            _cell(*g["cum_norm_reward"][1:], "%.1f"),
-            _cell(*g["mean_reward"][1:], "%.2f"),
-            "%d/%d %s" % (k, g["runs"], _cell(rate, slo, shi, "%.2f")),
-            _cell(sm, sl, sh, "%.0f") + (" (n=%d)" % sn if sn else ""),
-            _cell(*g["train_collisions"][1:], "%.1f"),
-            _cell(*g["path_ratio"][1:], "%.3f") + (" (n=%d)" % pn if pn else ""),
+            _t_cell(g["cum_norm_reward"], "%.1f"),
+            _t_cell(g["mean_reward"], "%.2f"),
+            _success_cell(g),
+            _t_cell(g["eval_steps"], "%.0f") + (" (n=%d)" % sn if sn else ""),
+            _t_cell(g["train_collisions"], "%.1f"),
+            _t_cell(g["path_ratio"], "%.3f") + (" (n=%d)" % pn if pn else ""),
             "%d/%d" % (g["path_ratio_within"], pn)))
+    return "\n".join(lines) + "\n"
+
+
+def _success_cell(g):
+    k, rate, slo, shi = g["eval_success"]
+    return "%d/%d %s" % (k, g["runs"], _cell(rate, slo, shi, "%.2f"))
+
+
+def compact_markdown(groups):
+    """The printed table by default: what a user compares first (the
+    greedy run's success, steps and path, the training's collisions)."""
+    lines = ["| map | algo | noise | config | settings | runs | greedy success | "
+             "greedy steps | path ratio | ratio <= 1.2 | training collisions |",
+             "|" + "---|" * 11]
+    for (key, algo, noise, cid), g in groups:
+        lines.append("| %s | %s | %g | %s | %s | %d | %s | %s | %s | %d/%d | %s |" % (
+            key, algo, noise, cid, _md(g["settings"] or "defaults"), g["runs"],
+            _success_cell(g),
+            _t_cell(g["eval_steps"], "%.0f"),
+            _t_cell(g["path_ratio"], "%.3f"),
+            g["path_ratio_within"], g["path_ratio"][0],
+            _t_cell(g["train_collisions"], "%.1f")))
     return "\n".join(lines) + "\n"
 
 
@@ -779,8 +812,9 @@ def analyse(out):
     return metrics, [(k, group_metrics(v)) for k, v in ordered], skipped
 
 
-def summarize(out, stream=sys.stdout):
-    """Write DIR/runs.csv, summary.csv and summary.md; print the Markdown."""
+def summarize(out, stream=sys.stdout, full=False):
+    """Write DIR/runs.csv, summary.csv and summary.md (every column); print
+    the compact table, or with full the whole of summary.md."""
     if not os.path.isdir(out):
         raise UsageError(f"{out}: no such sweep directory")
     metrics, groups, skipped = analyse(out)
@@ -790,9 +824,10 @@ def summarize(out, stream=sys.stdout):
     _write_atomic(os.path.join(out, "summary.csv"), _csv(summary_rows(groups), SUMMARY_COLUMNS))
     md = summary_markdown(groups) + learning_markdown(groups)
     _write_atomic(os.path.join(out, "summary.md"), md)
-    print(md, end="", file=stream)
-    print("summary: %d runs in %d groups -> %s, %s, %s%s" % (
+    print(md if full else compact_markdown(groups) + learning_markdown(groups), end="", file=stream)
+    print("summary: %d runs in %d groups -> %s (every column%s), %s, %s%s" % (
         len(metrics), len(groups), os.path.join(out, "summary.md"),
+        "" if full else "; --full prints them",
         os.path.join(out, "summary.csv"), os.path.join(out, "runs.csv"),
         "".join("; %d %s ignored" % (skipped[k], what) for k, what in SKIPPED if skipped[k])),
         file=stream)
@@ -808,7 +843,7 @@ over a private LCM URL of its own (--transport lcm), and summarize them.
   it2 sweep --algos it2fnn-q,fnn-q,bp-q --seeds 1-30 --maps maps/default.json[,...]
               --episodes 100 [--noise 0,0.05] [--sarsa] [--experiment-arg ARG]...
               [--transport inproc|lcm] [--jobs N] [--engine local|ray [--address HOST:PORT]] --out DIR
-  it2 sweep summarize DIR
+  it2 sweep summarize DIR [--full]
 
 Runs are kept apart by their settings: DIR/<map>/<algo>/noise<F>/<id>/
 seed<S>/result.json, <id> the config_id that `it2 run --dry-run`
@@ -820,7 +855,9 @@ skipped; any other is rerun. A second sweep into DIR with other options
 gets config directories and summary rows of its own.
 
 One line per cell (its config_id and what it sets apart from the defaults),
-one progress line per finished run; summarize (also run at the end) writes
+one progress line per finished run; summarize (also run at the end) prints
+the compact table (greedy success, steps, path ratio, training
+collisions; --full: every column) and writes
 DIR/summary.md, DIR/summary.csv and DIR/runs.csv, one row per map x algo x
 noise x config_id (the module it2lab.study.sweep describes the layout, the config_id
 and settings columns; docs/results.md every other column). Exit status:
@@ -867,6 +904,8 @@ def parse_run(argv):
     p.add_argument("--address", metavar="HOST:PORT",
                    help="with --engine ray: the cluster's address (else a local Ray instance)")
     p.add_argument("--out", required=True)
+    p.add_argument("--full", action="store_true",
+                   help="print every column of the summary (DIR/summary.md always has them)")
     a = p.parse_args(argv)
     a.jobs_given = a.jobs is not None
     if a.jobs is None:
@@ -894,10 +933,13 @@ def parse_run(argv):
 def main(argv):
     try:
         if argv[:1] == ["summarize"]:
-            if len(argv) != 2:
-                print("usage: it2 sweep summarize DIR", file=sys.stderr)
-                return 2
-            summarize(argv[1])
+            p = cli.Parser("it2 sweep summarize", "Summarize the sweep directory DIR: write "
+                           "DIR/summary.md, summary.csv and runs.csv; print the compact table.")
+            p.add_argument("dir", metavar="DIR")
+            p.add_argument("--full", action="store_true",
+                           help="print every column (DIR/summary.md always has them)")
+            a = p.parse_args(argv[1:])
+            summarize(a.dir, full=a.full)
             return 0
         if argv[:1] == ["run"]:
             argv = argv[1:]
