@@ -1008,7 +1008,8 @@ def test_summarize_again_gives_the_same_bytes():
     assert rc == 0, se
     with open(os.path.join(SWEEP, "summary.md")) as f:
         assert f.read() == first
-    assert so.startswith(first)
+    rc, so, se = tool("sweep", "summarize", SWEEP, "--full")
+    assert rc == 0 and so.startswith(first), se
 
 
 @case
