@@ -419,7 +419,7 @@ def test_planner_reports_no_path_when_a_wall_cuts_off_the_goal():
 @case
 def test_planner_refuses_a_missing_map_with_status_2():
     rc, so, se = tool("planner", os.path.join(TMP, "nope.json"))
-    assert rc == 2 and se.startswith("error: planner:"), "exit %d, stderr %r" % (rc, se)
+    assert rc == 2 and se.startswith("error: it2 planner:"), "exit %d, stderr %r" % (rc, se)
 
 
 @case
@@ -987,7 +987,7 @@ def test_sweep_refuses_a_bad_experiment_arg_or_map_with_one_line_before_any_run(
         rc, so, se = tool("sweep", "--algos", "it2fnn-q,bp-q", "--seeds", "1-2", "--maps", maps,
                           "--episodes", "3", "--out", out, *extra)
         lines = se.splitlines()
-        assert rc == 2 and len(lines) == 1 and lines[0].startswith("error: sweep: ") \
+        assert rc == 2 and len(lines) == 1 and lines[0].startswith("error: it2 sweep: ") \
             and want in lines[0], (rc, se)
         assert so == "" and not os.path.exists(out), (so, "%s exists" % out)
 
@@ -1239,7 +1239,7 @@ def test_ray_engine_on_a_cluster_at_an_address_keeps_no_result_of_another_build(
     finally:
         stop_ray_head()
     lines = so.splitlines()
-    assert rc == 1 and "error: sweep: 1 of 1 runs failed" in se, (rc, so, se)
+    assert rc == 1 and "error: it2 sweep: 1 of 1 runs failed" in se, (rc, so, se)
     assert any(ln.startswith("ray 2.60.0: cluster at %s, 1 node" % address) for ln in lines), so
     assert "ray: 2 tasks submitted for 1 runs" in lines, so
     progress = [ln for ln in lines if ln.startswith("[")]

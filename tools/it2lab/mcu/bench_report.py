@@ -36,15 +36,15 @@ def main(argv):
         ns_per_tick = 1e9 / kv["clock_hz"]
         cal = kv["calibration_ticks"] * ns_per_tick / kv["calibration_instructions"]
     except KeyError as e:
-        print(f"error: mcu-bench-report: {a.file}: no {e} line (did the bench run?)", file=sys.stderr)
+        print(f"error: it2 mcu bench: {a.file}: no {e} line (did the bench run?)", file=sys.stderr)
         sys.exit(1)
     for run in ("run_result", "sq_run_result"):
         if kv.get(run, 1) != 0:
-            print(f"error: mcu-bench-report: the bench's control loop failed ({run} {kv.get(run)})",
+            print(f"error: it2 mcu bench: the bench's control loop failed ({run} {kv.get(run)})",
                   file=sys.stderr)
             sys.exit(1)
     if not 0.999 < cal < 1.001:
-        print(f"error: mcu-bench-report: {cal:.4f} ns per instruction, not 1: run QEMU with -icount shift=0",
+        print(f"error: it2 mcu bench: {cal:.4f} ns per instruction, not 1: run QEMU with -icount shift=0",
               file=sys.stderr)
         sys.exit(1)
     print(f"instructions per call (QEMU -icount shift=0; calibration {cal:.5f} ns/instruction;"
@@ -77,7 +77,7 @@ def main(argv):
     for b in a.budget:
         key, _, limit = b.partition("=")
         if key not in counts:
-            print(f"error: mcu-bench-report: --budget {b}: no {key} timing", file=sys.stderr)
+            print(f"error: it2 mcu bench: --budget {b}: no {key} timing", file=sys.stderr)
             sys.exit(1)
         mean, limit = counts[key]["mean"], float(limit)
         print(f"  budget: {names[key]}, mean {mean:.0f} <= {limit:.0f} instructions: "
@@ -88,5 +88,5 @@ def main(argv):
         with open(a.json, "w") as f:
             json.dump({"instructions": counts, "ns_per_tick": ns_per_tick}, f, indent=1)
     if over:
-        print(f"error: mcu-bench-report: over budget: {', '.join(over)}", file=sys.stderr)
+        print(f"error: it2 mcu bench: over budget: {', '.join(over)}", file=sys.stderr)
         sys.exit(1)

@@ -28,7 +28,7 @@ from it2lab.common import cli
 
 
 def fail(msg):
-    print(f"error: mcu-profile: {msg}", file=sys.stderr)
+    print(f"error: it2 mcu profile: {msg}", file=sys.stderr)
     sys.exit(1)
 
 

@@ -60,7 +60,7 @@ NOT_POINTERS = re.compile(r"^\.(isr_vector|vectors|debug|ARM\.exidx|ARM\.extab|A
 
 
 def fail(msg, code=2):
-    print(f"error: mcu-size: {msg}", file=sys.stderr)
+    print(f"error: it2 mcu size: {msg}", file=sys.stderr)
     sys.exit(code)
 
 
@@ -606,5 +606,5 @@ def main(argv):
             for c in g.indirect_callers():
                 print(f"    {c[1]} -> {', '.join(label(t) for t in g.targets[c])}")
     for o in over:
-        print(f"error: mcu-size: over budget: {o}", file=sys.stderr)
+        print(f"error: it2 mcu size: over budget: {o}", file=sys.stderr)
     sys.exit(1 if over else 0)

@@ -74,7 +74,7 @@ OWN = ("map", "algo", "episodes", "seed", "out", "transport", "lcm", "quiet", "v
 
 
 def fail(msg, status=1):
-    print(f"error: experiment: {msg}", file=sys.stderr)
+    print(f"error: it2 run: {msg}", file=sys.stderr)
     sys.exit(status)
 
 
@@ -235,7 +235,7 @@ def run_lcm(a, key_path):
         except subprocess.TimeoutExpired:
             controller.kill()
             ctl_rc = controller.wait()
-            print("error: experiment: the controller did not stop after the run", file=sys.stderr)
+            print("error: it2 run: the controller did not stop after the run", file=sys.stderr)
     finally:
         for proc in (controller, simulator):
             if proc is not None and proc.poll() is None:
@@ -319,7 +319,7 @@ def main(argv):
     if not complete or not result["complete"]:
         ab = result.get("aborted") or {}
         steps = ab.get("steps")
-        print(f"error: experiment: run incomplete: the controller fell silent in "
+        print(f"error: it2 run: run incomplete: the controller fell silent in "
               f"{'the greedy run' if ab.get('eval') else 'episode %s' % ab.get('index')} "
               f"after {steps} step{'' if steps == 1 else 's'} ({len(result['episodes'])} "
               f"training episodes done); wrote {path} (\"complete\": false)", file=sys.stderr)

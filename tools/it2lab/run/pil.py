@@ -57,7 +57,7 @@ OWN = ("map", "algo", "episodes", "seed", "out", "lcm", "quiet", "dry-run", "elf
 
 
 def fail(msg):
-    print(f"error: pil: {msg}", file=sys.stderr)
+    print(f"error: it2 pil: {msg}", file=sys.stderr)
     sys.exit(1)
 
 
@@ -104,7 +104,7 @@ def stop(proc, name, timeout=10):
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()
-        print(f"error: pil: {name} did not stop after the run; killed", file=sys.stderr)
+        print(f"error: it2 pil: {name} did not stop after the run; killed", file=sys.stderr)
         return None
 
 

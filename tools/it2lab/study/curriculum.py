@@ -32,7 +32,7 @@ MAP_SEED_BASE = 1000000
 
 
 def fail(msg, status=1):
-    print(f"error: curriculum: {msg}", file=sys.stderr)
+    print(f"error: it2 curriculum: {msg}", file=sys.stderr)
     sys.exit(status)
 
 

@@ -367,7 +367,7 @@ def main(argv):
         ids = [x for v in a.config_id for x in v.split(",") if x]
         wrote, skipped = make_all(a.dir, a.out, a.map, a.algo, a.noise, ids)
     except sweep.UsageError as e:
-        print(f"error: figures: {e}", file=sys.stderr)
+        print(f"error: it2 figures: {e}", file=sys.stderr)
         return 2
     for path in wrote:
         print("wrote", path)

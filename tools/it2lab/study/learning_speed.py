@@ -106,7 +106,7 @@ def main(argv):
     a = p.parse_args(argv)
     found = groups(a.dirs, a.map, [x for x in a.algo.split(",") if x])
     if not found:
-        print("error: learning-speed: no run with periodic evaluations in %s" % " ".join(a.dirs),
+        print("error: it2 learning-speed: no run with periodic evaluations in %s" % " ".join(a.dirs),
               file=sys.stderr)
         return 2
     sys.stdout.write("fraction of runs: evaluation at the goal / greedy policy reached the "

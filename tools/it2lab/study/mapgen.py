@@ -142,10 +142,10 @@ def main(argv):
         err = sim_check(a.out)
         if err:
             os.remove(a.out)
-            print(f"error: mapgen: the simulator refuses a generated map: {err}", file=sys.stderr)
+            print(f"error: it2 mapgen: the simulator refuses a generated map: {err}", file=sys.stderr)
             return 1
         print(f"{a.out}: {name}, {doc['width']:g} x {doc['height']:g} m, "
               f"{len(doc['obstacles'])} obstacles, shortest path {path.length_m:.2f} m")
         return 0
-    print(f"error: mapgen: seed {a.seed}: no solvable map in {DRAWS} draws", file=sys.stderr)
+    print(f"error: it2 mapgen: seed {a.seed}: no solvable map in {DRAWS} draws", file=sys.stderr)
     return 1

@@ -308,11 +308,11 @@ def main(argv):
     try:
         m = geometry.load_map(a.map)
     except (OSError, ValueError, KeyError, TypeError) as e:
-        print(f"error: planner: {a.map}: {e}", file=sys.stderr)
+        print(f"error: it2 planner: {a.map}: {e}", file=sys.stderr)
         return 2
     result = plan(m, a.radius, a.goal_radius)
     if result is None:
-        print(f"error: planner: {a.map}: no collision-free path to the goal", file=sys.stderr)
+        print(f"error: it2 planner: {a.map}: no collision-free path to the goal", file=sys.stderr)
         return 1
     print("%.6f m" % result.length_m)
     if a.json:

@@ -506,7 +506,7 @@ def _run_jobs(a, cells, keys, jobs, before, todo, engine, out):
             list(pool.map(work, todo))
     summarize(a.out, out, full=a.full)
     if failed:
-        print("error: sweep: %d of %d runs failed" % (len(failed), total), file=sys.stderr)
+        print("error: it2 sweep: %d of %d runs failed" % (len(failed), total), file=sys.stderr)
     return len(failed)
 
 
@@ -948,8 +948,8 @@ def main(argv):
             ray_interpreter(argv)
         return 1 if run_sweep(a) else 0
     except (UsageError, engines.EngineError) as e:
-        print(f"error: sweep: {e}", file=sys.stderr)
+        print(f"error: it2 sweep: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("error: sweep: interrupted (run it again to resume)", file=sys.stderr)
+        print("error: it2 sweep: interrupted (run it again to resume)", file=sys.stderr)
         return 130

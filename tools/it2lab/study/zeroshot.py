@@ -217,7 +217,7 @@ def run_logged(cmd, out_dir):
             return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT,
                                   stdin=subprocess.DEVNULL, timeout=RUN_TIMEOUT_S).returncode
         except subprocess.TimeoutExpired:
-            log.write(f"error: zeroshot: run took more than {RUN_TIMEOUT_S} s\n")
+            log.write(f"error: it2 zeroshot: run took more than {RUN_TIMEOUT_S} s\n")
             return "timeout"
 
 
@@ -457,7 +457,7 @@ def draw_failures(argv):
     a = p.parse_args(argv)
     doc = read_json(os.path.join(a.dir, "summary.json"))
     if doc is None:
-        print(f"error: zeroshot: {a.dir}/summary.json: no study summary there", file=sys.stderr)
+        print(f"error: it2 zeroshot: {a.dir}/summary.json: no study summary there", file=sys.stderr)
         return 2
     from it2lab.common import geometry
     from it2lab.common.extras import need
@@ -510,10 +510,10 @@ def main(argv):
             maps = prepare_maps(a, pool)
             ok = run_study(a, maps, pool)
     except (UsageError, sweep.UsageError) as e:
-        print(f"error: zeroshot: {e}", file=sys.stderr)
+        print(f"error: it2 zeroshot: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("error: zeroshot: interrupted (run it again to resume)", file=sys.stderr)
+        print("error: it2 zeroshot: interrupted (run it again to resume)", file=sys.stderr)
         return 130
     doc, _ = summarize(a, maps, argv)
     g, o = doc["overall"]["generated"], doc["overall"]
