@@ -814,13 +814,17 @@ def run_names():
     return ["small/%s/noise%s/%s/seed%d" % (a, n, dry_id(a, n), s) for a, n in CELLS for s in (1, 2)]
 
 
+SWEEP_STDOUT = []   # the first sweep's output, for whichever case asks first
+
+
 def sweep_once():
+    """The stdout of the one sweep into SWEEP, whichever case runs it."""
     with SWEEP_LOCK:
-        if not os.path.exists(os.path.join(SWEEP, "summary.csv")):
+        if not SWEEP_STDOUT:
             rc, so, se = tool("sweep", *SWEEP_ARGS)
             assert rc == 0, "sweep exit %d\n%s%s" % (rc, so, se)
-            return so
-    return None
+            SWEEP_STDOUT.append(so)
+    return SWEEP_STDOUT[0]
 
 
 def mtimes(root):
@@ -835,7 +839,7 @@ def mtimes(root):
 
 @case
 def test_sweep_writes_one_result_per_run_in_the_tree_and_a_summary():
-    so = sweep_once() or ""
+    so = sweep_once()
     names = run_names()
     assert len(set(dry_id(a, n) for a, n in CELLS)) == 4, "a config_id per cell"
     for name in names:

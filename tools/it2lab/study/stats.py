@@ -123,3 +123,25 @@ def median_ci(xs, level=0.95):
     if k == 0:
         return n, mid, None, None
     return n, mid, ys[k - 1], ys[n - k]
+
+
+# A t interval of fewer than 3 values is wider than it is useful (t = 12.7
+# for 2): a table shows the mean alone.
+T_INTERVAL_MIN_N = 3
+
+
+def interval_text(mean, lo, hi, fmt):
+    """"mean [lo, hi]" in fmt; the mean alone without bounds; "-" without it."""
+    if mean is None:
+        return "-"
+    if lo is None:
+        return fmt % mean
+    return (fmt + " [" + fmt + ", " + fmt + "]") % (mean, lo, hi)
+
+
+def mean_ci_text(stat, fmt):
+    """The table cell of a mean_ci (n, mean, lo, hi)."""
+    n, mean, lo, hi = stat
+    if n < T_INTERVAL_MIN_N:
+        lo = hi = None
+    return interval_text(mean, lo, hi, fmt)

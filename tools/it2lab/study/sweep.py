@@ -694,25 +694,6 @@ def summary_rows(groups):
     return rows
 
 
-# A t interval of fewer than 3 values is wider than it is useful (t = 12.7
-# for 2): the cell shows the mean alone.
-T_INTERVAL_MIN_N = 3
-
-
-def _cell(mean, lo, hi, fmt):
-    if mean is None:
-        return "-"
-    if lo is None:
-        return fmt % mean
-    return (fmt + " [" + fmt + ", " + fmt + "]") % (mean, lo, hi)
-
-
-def _t_cell(stat, fmt):
-    """The cell of a stats.mean_ci (n, mean, lo, hi)."""
-    n, mean, lo, hi = stat
-    return _cell(mean, lo, hi, fmt) if n >= T_INTERVAL_MIN_N else _cell(mean, None, None, fmt)
-
-
 def _md(text):
     return text.replace("|", "\\|")
 
@@ -729,21 +710,21 @@ def summary_markdown(groups):
         pn = g["path_ratio"][0]
         lines.append("| %s | %s | %g | %s | %s | %d | %s | %d | %s | %s | %s | %s | %s | %s | %s |" % (
             key, algo, noise, cid, _md(g["settings"] or "defaults"), g["runs"],
-            _t_cell(g["first_goal"], "%.1f") + (" (n=%d)" % fn if fn else ""),
+            stats.mean_ci_text(g["first_goal"], "%.1f") + (" (n=%d)" % fn if fn else ""),
             g["first_goal_never"],
-            _t_cell(g["cum_norm_reward"], "%.1f"),
-            _t_cell(g["mean_reward"], "%.2f"),
+            stats.mean_ci_text(g["cum_norm_reward"], "%.1f"),
+            stats.mean_ci_text(g["mean_reward"], "%.2f"),
             _success_cell(g),
-            _t_cell(g["eval_steps"], "%.0f") + (" (n=%d)" % sn if sn else ""),
-            _t_cell(g["train_collisions"], "%.1f"),
-            _t_cell(g["path_ratio"], "%.3f") + (" (n=%d)" % pn if pn else ""),
+            stats.mean_ci_text(g["eval_steps"], "%.0f") + (" (n=%d)" % sn if sn else ""),
+            stats.mean_ci_text(g["train_collisions"], "%.1f"),
+            stats.mean_ci_text(g["path_ratio"], "%.3f") + (" (n=%d)" % pn if pn else ""),
             "%d/%d" % (g["path_ratio_within"], pn)))
     return "\n".join(lines) + "\n"
 
 
 def _success_cell(g):
     k, rate, slo, shi = g["eval_success"]
-    return "%d/%d %s" % (k, g["runs"], _cell(rate, slo, shi, "%.2f"))
+    return "%d/%d %s" % (k, g["runs"], stats.interval_text(rate, slo, shi, "%.2f"))
 
 
 def compact_markdown(groups):
@@ -756,10 +737,10 @@ def compact_markdown(groups):
         lines.append("| %s | %s | %g | %s | %s | %d | %s | %s | %s | %d/%d | %s |" % (
             key, algo, noise, cid, _md(g["settings"] or "defaults"), g["runs"],
             _success_cell(g),
-            _t_cell(g["eval_steps"], "%.0f"),
-            _t_cell(g["path_ratio"], "%.3f"),
+            stats.mean_ci_text(g["eval_steps"], "%.0f"),
+            stats.mean_ci_text(g["path_ratio"], "%.3f"),
             g["path_ratio_within"], g["path_ratio"][0],
-            _t_cell(g["train_collisions"], "%.1f")))
+            stats.mean_ci_text(g["train_collisions"], "%.1f")))
     return "\n".join(lines) + "\n"
 
 

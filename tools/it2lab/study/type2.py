@@ -199,15 +199,6 @@ def setting_name(kind, level):
     return "none" if kind == "none" else "%s %g %%" % (KIND_LABEL[kind], 100 * level)
 
 
-def _ci(mci, fmt):
-    n, mean, lo, hi = mci
-    if mean is None:
-        return "-"
-    if lo is None:
-        return fmt % mean
-    return (fmt + " [" + fmt + ", " + fmt + "]") % (mean, lo, hi)
-
-
 def _p(p, q):
     if p is None:
         return "-"
@@ -227,8 +218,8 @@ def cells_markdown(cells, rows):
                 sn = c["steps"][0]
                 lines.append("| %s | %s | %s | %d | %d/%d %.2f [%.2f, %.2f] | %s | %s | %s |" % (
                     m, setting_name(kind, level), LABEL.get(algo, algo), c["n"], k, c["n"], rate,
-                    lo, hi, _ci(c["collisions"], "%.1f"), _ci(c["reward"], "%.1f"),
-                    _ci(c["steps"], "%.0f") + (" (n=%d)" % sn if sn else "")))
+                    lo, hi, stats.mean_ci_text(c["collisions"], "%.1f"), stats.mean_ci_text(c["reward"], "%.1f"),
+                    stats.mean_ci_text(c["steps"], "%.0f") + (" (n=%d)" % sn if sn else "")))
     return "\n".join(lines) + "\n"
 
 
