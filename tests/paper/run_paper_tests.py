@@ -33,7 +33,7 @@ IT2 = [sys.executable, "-m", "it2lab"]     # `it2`, in this interpreter
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
 import cmocka_runner  # noqa: E402
 from it2lab.common import geometry
-from it2lab.study import planner, stats, sweep  # noqa: E402
+from it2lab.study import mapgen, planner, stats, sweep  # noqa: E402
 from it2lab.common import robot  # noqa: E402
 
 SMALL_MAP = os.path.join(ROOT, "tests", "paper", "maps", "small.json")
@@ -159,6 +159,32 @@ def test_mapgen_draws_boxes_circles_and_polygons_over_seeds_at_varied_density():
         densities.append(len(doc["obstacles"]) / (doc["width"] * doc["height"]))
     assert kinds == {"box", "circle", "polygon"}, kinds
     assert max(densities) > 1.5 * min(densities), densities
+
+
+@case
+def test_mapgen_without_a_trap_draws_the_map_it_drew_before_the_option():
+    a, b = os.path.join(TMP, "gen-none-a.json"), os.path.join(TMP, "gen-none-b.json")
+    assert tool("mapgen", "--seed", "11", "--out", a)[0] == 0
+    assert tool("mapgen", "--seed", "11", "--trap", "none", "--out", b)[0] == 0
+    assert open(a, "rb").read() == open(b, "rb").read()
+
+
+@case
+def test_mapgen_puts_each_trap_across_the_straight_way_and_keeps_the_map_solvable():
+    sim = os.path.join(ROOT, "build", "host", "it2sim")
+    for trap in ("u", "dead-end", "gap", "mixed"):
+        for seed in (1, 2, 3):
+            path = os.path.join(TMP, "gen-%d-%s.json" % (seed, trap))
+            rc, _, err = tool("mapgen", "--seed", str(seed), "--trap", trap, "--out", path)
+            assert rc == 0, err
+            doc = json.load(open(path))
+            assert doc["name"] == "gen-%d-%s" % (seed, trap), doc["name"]
+            start = (doc["start"]["x"], doc["start"]["y"])
+            goal = (doc["goal"]["x"], doc["goal"]["y"])
+            assert mapgen.blocks(doc["obstacles"], start, goal), (trap, seed)
+            p = subprocess.run([sim, "--map", path, "--check"], capture_output=True, text=True)
+            assert p.returncode == 0, p.stderr
+            assert planner.plan(geometry.load_map(path)) is not None, (trap, seed)
 
 
 @case

@@ -6,11 +6,13 @@ map) and DIR/result.json; DIR/maps/ keeps the maps, DIR/runs/ each run.
 
   it2 curriculum --algo NAME --seed S --out DIR [--maps N]
                    [--episodes-per-map E] [--transport inproc|lcm]
+                   [--trap none|u|dead-end|gap|mixed]
                    [controller and simulator options]
 
 Map i (from 0) is `it2 mapgen --seed 1000000 + 1000 S + i`: training
 maps never share a seed with the evaluation maps of a study that draws
-its held-out maps below 1,000,000 (docs/results.md). Other options are
+its held-out maps below 1,000,000 (docs/results.md); --trap is mapgen's,
+for every map (recorded in the config as curriculum.trap). Other options are
 it2 run's and go to every run. Exit status: 0 done, 1 a run
 failed, 2 bad usage.
 
@@ -27,6 +29,7 @@ import subprocess
 import sys
 
 from it2lab.common import atomic, cli, paths, provenance
+from it2lab.study import mapgen
 
 MAP_SEED_BASE = 1000000
 
@@ -46,6 +49,8 @@ def main(argv):
                    help="training episodes on each map (10)")
     p.add_argument("--transport", choices=("inproc", "lcm"), default="inproc",
                    help="it2 run's: inproc (default) or lcm; changes no result")
+    p.add_argument("--trap", choices=mapgen.TRAP_CHOICES, default="none",
+                   help="it2 mapgen's: a trap on every training map")
     p.add_argument("--quiet", action="store_true")
     a, passed = p.parse_known_args(argv)
     if a.maps < 1 or a.episodes_per_map < 1:
@@ -59,9 +64,10 @@ def main(argv):
     params, record, settings = None, [], None
     for i in range(a.maps):
         map_seed = MAP_SEED_BASE + 1000 * a.seed + i
-        map_path = os.path.join(maps_dir, "gen-%d.json" % map_seed)
-        r = subprocess.run(paths.it2("mapgen") + ["--seed",
-                            str(map_seed), "--out", map_path], capture_output=True, text=True)
+        name = mapgen.map_name(map_seed, a.trap)
+        map_path = os.path.join(maps_dir, name + ".json")
+        r = subprocess.run(paths.it2("mapgen") + ["--seed", str(map_seed), "--trap", a.trap,
+                            "--out", map_path], capture_output=True, text=True)
         if r.returncode != 0:
             fail(r.stderr.strip() or f"mapgen --seed {map_seed} failed")
         run_dir = os.path.join(runs_dir, "%02d" % i)
@@ -79,13 +85,13 @@ def main(argv):
             res = json.load(f)
         params = os.path.join(run_dir, "params.bin")
         settings = res
-        record.append({"seed": map_seed, "name": "gen-%d" % map_seed,
+        record.append({"seed": map_seed, "name": name,
                        "map_sha256": res["map_sha256"], "episodes": res["episodes"],
                        "eval": {k: res["eval"][k] for k in ("outcome", "steps", "path_length_m",
                                                             "min_clearance_m")}})
         if not a.quiet:
             goals = sum(e["outcome"] == "goal" for e in res["episodes"])
-            print(f"map {i + 1}/{a.maps} gen-{map_seed}: {goals}/{len(res['episodes'])} "
+            print(f"map {i + 1}/{a.maps} {name}: {goals}/{len(res['episodes'])} "
                   f"training episodes at the goal, greedy {res['eval']['outcome']}", flush=True)
 
     out_params = os.path.join(a.out, "params.bin")
@@ -97,6 +103,8 @@ def main(argv):
     config = {"controller": ctl, "simulator": sim,
               "curriculum": {"maps": a.maps, "episodes_per_map": a.episodes_per_map,
                              "map_seeds": [m["seed"] for m in record]}}
+    if a.trap != "none":     # a curriculum without traps keeps its config_id
+        config["curriculum"]["trap"] = a.trap
     result = {"algo": a.algo, "seed": a.seed, "maps": record,
               "params_sha256": provenance.file_sha256(out_params), "config": config,
               "config_id": provenance.config_id(provenance.without_seeds(config)),

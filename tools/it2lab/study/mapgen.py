@@ -4,11 +4,19 @@ regions, checked with it2 planner (a collision-free path of the robot
 disc exists) and by the simulator's own map check when it is built.
 
   it2 mapgen --seed S --out FILE [--width M] [--height M] [--density D]
+             [--trap none|u|dead-end|gap|mixed]
 
 The same seed gives the same file, byte for byte. Without --width,
 --height and --density they are drawn from the seed: 8 to 14 m a side,
 0.04 to 0.12 obstacles per square metre. A draw that the planner cannot
 solve is drawn again (from the same seed's stream), at most 50 times.
+
+--trap puts a trap across the way from the start to the goal, as on the
+shipped u-trap, dead-end and narrow-gap maps: u, a cup whose mouth faces
+the start; dead-end, a wedge pointing at the goal; gap, a wall from side
+to side with one gap off the straight line; mixed, one of the three drawn
+from the seed. The map is named gen-S-TRAP (gen-S without a trap, whose
+maps are the bytes they were before the option).
 Prints "FILE: NAME, W x H m, N obstacles, shortest path L m".
 Exit status: 0 written, 1 no solvable map in 50 draws, 2 bad usage.
 """
@@ -37,15 +45,22 @@ def r2(x):
     return round(x, 2)
 
 
+TRAPS = ("u", "dead-end", "gap")
+TRAP_CHOICES = ("none",) + TRAPS + ("mixed",)
+TRAP_WALL_M = 0.3       # thickness of a trap's walls
+TRAP_ROOM_M = 1.0       # free way between a cup or a wedge and the map's walls
+
+
 class Draw:
     """A map drawn from one random stream; only rng.random() is used, so
     the stream is the same on every Python 3."""
 
-    def __init__(self, rng, width, height, density):
+    def __init__(self, rng, width, height, density, trap="none"):
         self.rng = rng
         self.w = width if width else r1(self.u(8.0, 14.0))
         self.h = height if height else r1(self.u(8.0, 14.0))
         self.density = density if density else self.u(0.04, 0.12)
+        self.trap = trap
 
     def u(self, lo, hi):
         return lo + (hi - lo) * self.rng.random()
@@ -82,10 +97,70 @@ class Draw:
             ang += 2.0 * math.pi * g / total
         return {"type": "polygon", "points": pts}
 
+    def box(self, along, cross, size_along, size_cross, angle=0.0):
+        """A box at (along, cross) of the main axis (the longer side, which
+        the start and the goal lie at the ends of) and the one across it."""
+        if self.w >= self.h:
+            x, y, w, h = along, cross, size_along, size_cross
+        else:
+            x, y, w, h, angle = cross, along, size_cross, size_along, -angle
+        return {"type": "box", "x": r2(x), "y": r2(y), "w": r2(w), "h": r2(h), "angle": r2(angle)}
+
+    def trap_boxes(self, start, goal):
+        """The trap's boxes, across the straight way from start to goal."""
+        kind = self.trap
+        if kind == "mixed":
+            kind = TRAPS[min(2, int(self.rng.random() * 3))]
+        ax = 0 if self.w >= self.h else 1
+        length, side = (self.w, self.h) if ax == 0 else (self.h, self.w)
+        fwd = 1.0 if goal[ax] > start[ax] else -1.0   # from the start toward the goal
+        t = self.u(0.4, 0.6)
+        at = start[ax] + t * (goal[ax] - start[ax])
+        on_line = start[1 - ax] + t * (goal[1 - ax] - start[1 - ax])
+        if kind == "gap":
+            gap = self.u(0.9, 1.2)
+            # the gap's centre 1.5 m or more off the straight line, on the side with room
+            lo, hi = WALL_M + gap / 2, side - WALL_M - gap / 2
+            room_up, room_down = hi - (on_line + 1.5), (on_line - 1.5) - lo
+            if max(room_up, room_down) < 0:
+                return None
+            if room_up >= 0 and (room_down < 0 or self.rng.random() < 0.5):
+                c = on_line + 1.5 + self.u(0.0, room_up)
+            else:
+                c = on_line - 1.5 - self.u(0.0, room_down)
+            below, above = c - gap / 2, side - (c + gap / 2)
+            return [self.box(at, below / 2, TRAP_WALL_M, below),
+                    self.box(at, side - above / 2, TRAP_WALL_M, above)]
+        inner, depth = self.u(1.6, 2.6), self.u(1.2, 2.2)
+        half = inner / 2 + TRAP_WALL_M
+        c = min(max(on_line, TRAP_ROOM_M + half), side - TRAP_ROOM_M - half)
+        if kind == "u":
+            back = at + fwd * depth / 2
+            return [self.box(back, c, TRAP_WALL_M, inner + 2 * TRAP_WALL_M),
+                    self.box(at, c + (inner + TRAP_WALL_M) / 2, depth, TRAP_WALL_M),
+                    self.box(at, c - (inner + TRAP_WALL_M) / 2, depth, TRAP_WALL_M)]
+        # dead-end: two arms from an apex on the goal's side, opening toward the start
+        beta = self.u(0.6, 1.0)             # each arm's angle to the main axis
+        arm = half / math.sin(beta)
+        apex = at + fwd * depth / 2
+        boxes = []
+        for sgn in (1.0, -1.0):
+            mid_a = apex - fwd * arm / 2 * math.cos(beta)
+            mid_c = c + sgn * arm / 2 * math.sin(beta)
+            boxes.append(self.box(mid_a, mid_c, arm, TRAP_WALL_M, -fwd * sgn * beta))
+        return boxes
+
     def doc(self, name):
         start, goal, theta = self.ends()
         n = max(1, int(round(self.density * self.w * self.h)))
         obstacles, tries = [], 0
+        if self.trap != "none":
+            obstacles = self.trap_boxes(start, goal)
+            if obstacles is None or not blocks(obstacles, start, goal) or any(
+                    geometry.shape_of(o).point_distance(p) < END_CLEAR_M
+                    for o in obstacles for p in (start, goal)):
+                return None
+            n += len(obstacles)
         while len(obstacles) < n and tries < 20 * n:
             tries += 1
             o = self.obstacle()
@@ -97,6 +172,18 @@ class Draw:
         return {"name": name, "width": self.w, "height": self.h,
                 "start": {"x": start[0], "y": start[1], "theta": theta},
                 "goal": {"x": goal[0], "y": goal[1]}, "obstacles": obstacles}
+
+
+def blocks(obstacles, start, goal):
+    """Whether the robot's disc, going straight from start to goal, meets
+    one of the obstacles: a trap that is not in the way is none."""
+    return any(geometry.shape_of(o).segment_distance(start, goal) < robot.ROBOT_RADIUS_M
+               for o in obstacles)
+
+
+def map_name(seed, trap="none"):
+    """gen-SEED, or gen-SEED-TRAP with a trap."""
+    return "gen-%d" % seed + ("" if trap == "none" else "-" + trap)
 
 
 def inside(shape, w, h):
@@ -125,15 +212,19 @@ def main(argv):
     p.add_argument("--width", type=float, help="metres, 4 to 40 (default: from the seed)")
     p.add_argument("--height", type=float, help="metres, 4 to 40 (default: from the seed)")
     p.add_argument("--density", type=float, help="obstacles per m^2, 0 to 0.5 (default: from the seed)")
+    p.add_argument("--trap", choices=TRAP_CHOICES, default="none",
+                   help="a trap across the way to the goal")
     a = p.parse_args(argv)
     for name, lo, hi in (("width", 4.0, 40.0), ("height", 4.0, 40.0), ("density", 0.0, 0.5)):
         v = getattr(a, name)
         if v is not None and not lo <= v <= hi:
             p.error(f"--{name} must be in [{lo:g}, {hi:g}]")
     rng = random.Random(a.seed)
-    name = "gen-%d" % a.seed
+    name = map_name(a.seed, a.trap)
     for _ in range(DRAWS):
-        doc = Draw(rng, a.width, a.height, a.density).doc(name)
+        doc = Draw(rng, a.width, a.height, a.density, a.trap).doc(name)
+        if doc is None:
+            continue
         m = geometry.Map(doc, a.out)
         path = planner.plan(m, robot.ROBOT_RADIUS_M, robot.GOAL_RADIUS_M)
         if path is None:

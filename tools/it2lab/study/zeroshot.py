@@ -7,12 +7,15 @@ has never seen: held-out generated maps (it2 mapgen seeds below
                  [--episodes-per-map E] [--eval-maps 1-50]
                  [--shipped maps/default.json,...] [--jobs N]
                  [--transport inproc|lcm] [--eval-arg ARG]...
+                 [--trap none|u|dead-end|gap|mixed]
                  [controller and simulator options]
   it2 zeroshot paths DIR --out PNG [--max N]
 
 Every other option (e.g. --detour-stall 50) is it2 run's and goes
 to every training run (through it2 curriculum) and every evaluation;
---eval-arg ARG (repeatable) goes to the evaluations only. Layout of DIR:
+--eval-arg ARG (repeatable) goes to the evaluations only. --trap (it2
+mapgen's) puts a trap on every generated map, training and held-out
+alike; the held-out maps are then gen-<seed>-<trap>. Layout of DIR:
 
   DIR/study.json                       the settings (one study per DIR)
   DIR/maps/<map>/map.json, shortest.json   evaluation maps, it2 planner's path
@@ -43,7 +46,7 @@ import subprocess
 import sys
 
 from it2lab.common import algos, atomic, cli, paths, provenance
-from it2lab.study import stats, sweep
+from it2lab.study import mapgen, stats, sweep
 
 HELD_OUT_BELOW = 1000000       # it2 curriculum's map seeds start here
 SHIPPED = "maps/default.json,maps/corridor.json,maps/cluttered.json"
@@ -74,6 +77,8 @@ def parse_args(argv):
     p.add_argument("--jobs", type=int, default=2, help="runs at once (2)")
     p.add_argument("--eval-arg", action="append", default=[], metavar="ARG",
                    help="passed to the evaluations only, e.g. --eval-arg=--noise --eval-arg=0.05")
+    p.add_argument("--trap", choices=mapgen.TRAP_CHOICES, default="none",
+                   help="it2 mapgen's, for every generated map (training and held-out)")
     a, a.args = p.parse_known_args(argv)
     if a.train_maps < 1 or a.episodes_per_map < 1:
         p.error("--train-maps and --episodes-per-map must be at least 1")
@@ -101,8 +106,11 @@ def parse_args(argv):
 
 
 def settings_of(a):
-    return {"algo": a.algo, "train_maps": a.train_maps, "episodes_per_map": a.episodes_per_map,
-            "args": a.args, "eval_args": a.eval_arg}
+    s = {"algo": a.algo, "train_maps": a.train_maps, "episodes_per_map": a.episodes_per_map,
+         "args": a.args, "eval_args": a.eval_arg}
+    if a.trap != "none":     # a study without traps keeps the settings it had
+        s["trap"] = a.trap
+    return s
 
 
 def write_json(path, doc):
@@ -152,12 +160,12 @@ def prepare_maps(a, pool):
         keys.append((sweep.prepare_map(maps_dir, path), "shipped"))
 
     def gen(seed):
-        key = "gen-%d" % seed
+        key = mapgen.map_name(seed, a.trap)
         d = os.path.join(maps_dir, key)
         mpath = os.path.join(d, "map.json")
         if not os.path.exists(mpath):
             os.makedirs(d, exist_ok=True)
-            p = subprocess.run(paths.it2("mapgen") + ["--seed", str(seed),
+            p = subprocess.run(paths.it2("mapgen") + ["--seed", str(seed), "--trap", a.trap,
                                 "--out", mpath], capture_output=True, text=True)
             if p.returncode != 0:
                 raise UsageError(p.stderr.strip() or f"mapgen --seed {seed} failed")
@@ -227,7 +235,8 @@ def train(a, seed):
     log_dir = os.path.dirname(d)
     cmd = paths.it2("curriculum") + ["--algo", a.algo, "--seed", str(seed),
            "--out", d, "--maps", str(a.train_maps), "--episodes-per-map",
-           str(a.episodes_per_map), "--quiet", "--transport", a.transport, *a.args]
+           str(a.episodes_per_map), "--quiet", "--transport", a.transport,
+           "--trap", a.trap, *a.args]
     rc = run_logged(cmd, log_dir)
     return rc == 0 and curriculum_done(a, seed) is not None
 
