@@ -434,7 +434,7 @@ def test_killed_controller_gives_an_aborted_episode_and_an_incomplete_result():
         reader.join(5)
         err = exp.stderr.read()
         assert exp.returncode == 3, (exp.returncode, err)
-        said = [l for l in err.splitlines() if "experiment" in l]
+        said = [l for l in err.splitlines() if l.startswith("error: it2 run:")]
         assert len(said) == 1 and "run incomplete: the controller fell silent" in said[0], err
         r = result(out)
         assert r["complete"] is False and r["eval"] is None, r.get("complete")
