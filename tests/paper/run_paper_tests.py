@@ -28,7 +28,7 @@ import time
 import pytest
 
 from it2lab.common import geometry, robot
-from it2lab.study import planner, stats, sweep
+from it2lab.study import mapgen, planner, stats, sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 IT2 = [sys.executable, "-m", "it2lab"]     # `it2`, in this interpreter
@@ -147,6 +147,30 @@ def test_mapgen_draws_boxes_circles_and_polygons_over_seeds_at_varied_density():
         densities.append(len(doc["obstacles"]) / (doc["width"] * doc["height"]))
     assert kinds == {"box", "circle", "polygon"}, kinds
     assert max(densities) > 1.5 * min(densities), densities
+
+
+def test_mapgen_without_a_trap_draws_the_map_it_drew_before_the_option():
+    a, b = os.path.join(TMP, "gen-none-a.json"), os.path.join(TMP, "gen-none-b.json")
+    assert tool("mapgen", "--seed", "11", "--out", a)[0] == 0
+    assert tool("mapgen", "--seed", "11", "--trap", "none", "--out", b)[0] == 0
+    assert open(a, "rb").read() == open(b, "rb").read()
+
+
+def test_mapgen_puts_each_trap_across_the_straight_way_and_keeps_the_map_solvable():
+    sim = os.path.join(ROOT, "build", "host", "it2sim")
+    for trap in ("u", "dead-end", "gap", "mixed"):
+        for seed in (1, 2, 3):
+            path = os.path.join(TMP, "gen-%d-%s.json" % (seed, trap))
+            rc, _, err = tool("mapgen", "--seed", str(seed), "--trap", trap, "--out", path)
+            assert rc == 0, err
+            doc = json.load(open(path))
+            assert doc["name"] == "gen-%d-%s" % (seed, trap), doc["name"]
+            start = (doc["start"]["x"], doc["start"]["y"])
+            goal = (doc["goal"]["x"], doc["goal"]["y"])
+            assert mapgen.blocks(doc["obstacles"], start, goal), (trap, seed)
+            p = subprocess.run([sim, "--map", path, "--check"], capture_output=True, text=True)
+            assert p.returncode == 0, p.stderr
+            assert planner.plan(geometry.load_map(path)) is not None, (trap, seed)
 
 
 def test_curriculum_trains_one_network_over_generated_maps_then_evaluates_it_zero_shot():
@@ -391,7 +415,7 @@ def test_planner_reports_no_path_when_a_wall_cuts_off_the_goal():
 
 def test_planner_refuses_a_missing_map_with_status_2():
     rc, so, se = tool("planner", os.path.join(TMP, "nope.json"))
-    assert rc == 2 and se.startswith("error: planner:"), "exit %d, stderr %r" % (rc, se)
+    assert rc == 2 and se.startswith("error: it2 planner:"), "exit %d, stderr %r" % (rc, se)
 
 
 def test_the_old_tool_paths_run_it2_from_any_directory():
@@ -697,6 +721,33 @@ def test_summary_keeps_settings_apart_in_rows_and_reward_ranges():
     assert [r for r in runs if "00000000000c" not in r] == base["runs.csv"].splitlines(), runs
 
 
+def test_the_printed_summary_is_the_compact_table_and_full_prints_summary_md():
+    out = os.path.join(TMP, "fake8")
+    fake_sweep(out)
+    compact, full = io.StringIO(), io.StringIO()
+    sweep.summarize(out, compact)
+    sweep.summarize(out, full, full=True)
+    head = compact.getvalue().splitlines()[0]
+    assert head == ("| map | algo | noise | config | settings | runs | greedy success | "
+                    "greedy steps | path ratio | ratio <= 1.2 | training collisions |"), head
+    with open(os.path.join(out, "summary.md")) as f:
+        md = f.read()
+    assert full.getvalue().startswith(md) and not compact.getvalue().startswith(md)
+    assert "cum. norm. reward" in md and "cum. norm. reward" not in compact.getvalue()
+
+
+def test_a_summary_cell_of_fewer_than_3_values_shows_the_mean_without_a_t_interval():
+    out = os.path.join(TMP, "fake9")
+    fake_sweep(out)
+    buf = io.StringIO()
+    sweep.summarize(out, buf)
+    row = [r for r in buf.getvalue().splitlines() if "| it2fnn-q |" in r][0].split(" | ")
+    # 2 of 3 greedy runs succeeded: steps and path ratio of 2 values, no
+    # interval; training collisions over all 3 runs keep theirs
+    assert row[7:9] == ["120", "1.200"], row
+    assert row[10].startswith("0.7 [") and row[10].endswith("] |"), row
+
+
 def test_seed_lists_take_ranges_and_lists_and_refuse_the_rest():
     assert sweep.parse_seeds("1-3,5,7-8") == [1, 2, 3, 5, 7, 8]
     assert sweep.parse_seeds("2,2,1") == [1, 2]
@@ -737,13 +788,17 @@ def run_names():
     return ["small/%s/noise%s/%s/seed%d" % (a, n, dry_id(a, n), s) for a, n in CELLS for s in (1, 2)]
 
 
+SWEEP_STDOUT = []   # the first sweep's output, for whichever case asks first
+
+
 def sweep_once():
+    """The stdout of the one sweep into SWEEP, whichever case runs it."""
     with SWEEP_LOCK:
-        if not os.path.exists(os.path.join(SWEEP, "summary.csv")):
+        if not SWEEP_STDOUT:
             rc, so, se = tool("sweep", *SWEEP_ARGS)
             assert rc == 0, "sweep exit %d\n%s%s" % (rc, so, se)
-            return so
-    return None
+            SWEEP_STDOUT.append(so)
+    return SWEEP_STDOUT[0]
 
 
 def mtimes(root):
@@ -757,7 +812,7 @@ def mtimes(root):
 
 
 def test_sweep_writes_one_result_per_run_in_the_tree_and_a_summary():
-    so = sweep_once() or ""
+    so = sweep_once()
     names = run_names()
     assert len(set(dry_id(a, n) for a, n in CELLS)) == 4, "a config_id per cell"
     for name in names:
@@ -904,7 +959,7 @@ def test_sweep_refuses_a_bad_experiment_arg_or_map_with_one_line_before_any_run(
         rc, so, se = tool("sweep", "--algos", "it2fnn-q,bp-q", "--seeds", "1-2", "--maps", maps,
                           "--episodes", "3", "--out", out, *extra)
         lines = se.splitlines()
-        assert rc == 2 and len(lines) == 1 and lines[0].startswith("error: sweep: ") \
+        assert rc == 2 and len(lines) == 1 and lines[0].startswith("error: it2 sweep: ") \
             and want in lines[0], (rc, se)
         assert so == "" and not os.path.exists(out), (so, "%s exists" % out)
 
@@ -923,7 +978,8 @@ def test_summarize_again_gives_the_same_bytes():
     assert rc == 0, se
     with open(os.path.join(SWEEP, "summary.md")) as f:
         assert f.read() == first
-    assert so.startswith(first)
+    rc, so, se = tool("sweep", "summarize", SWEEP, "--full")
+    assert rc == 0 and so.startswith(first), se
 
 
 def test_figures_writes_every_figure_and_table2_and_copies_cited_pngs():
@@ -1148,7 +1204,7 @@ def test_ray_engine_on_a_cluster_at_an_address_keeps_no_result_of_another_build(
     finally:
         stop_ray_head()
     lines = so.splitlines()
-    assert rc == 1 and "error: sweep: 1 of 1 runs failed" in se, (rc, so, se)
+    assert rc == 1 and "error: it2 sweep: 1 of 1 runs failed" in se, (rc, so, se)
     assert any(ln.startswith("ray 2.60.0: cluster at %s, 1 node" % address) for ln in lines), so
     assert "ray: 2 tasks submitted for 1 runs" in lines, so
     progress = [ln for ln in lines if ln.startswith("[")]

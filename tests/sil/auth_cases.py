@@ -16,8 +16,7 @@ import time
 from bus_cases import (DEFAULT_MAP, HOSTILE, LANE, children, cmdline, controller_drops,
                        experiment, quiet_result, result, same_run, write_key)
 from ctl_cases import IT2NAV, ScriptedSim, drive
-from silkit import port
-from silkit import IT2SIM, ROOT, lcm_url, lcmwire, run_sim
+from silkit import IT2SIM, ROOT, lcm_url, lcmwire, port, run_sim
 from it2nav import sensor_frame_t
 
 FORGER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "forger.py")

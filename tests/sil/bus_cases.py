@@ -19,9 +19,8 @@ import lcm
 from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t
 
 from ctl_cases import IT2NAV, ScriptedSim, drive
-from silkit import port
-from silkit import (IT2SIM, MAPS, ROOT, Cmd, lcm_url, lcmwire, run_sim, wait_listening,
-                    wheels)
+from silkit import (IT2SIM, MAPS, ROOT, Cmd, lcm_url, lcmwire, port, run_sim,
+                    wait_listening, wheels)
 
 EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
 HOSTILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hostile.py")
@@ -211,8 +210,10 @@ def test_two_controllers_on_one_run_the_first_claim_drives_and_the_other_never_a
     with tempfile.TemporaryDirectory() as tmp:
         errs = [open(os.path.join(tmp, "ctl%d" % i), "w+") for i in (0, 1)]
         key = write_key(os.path.join(tmp, "key"))   # both hold the run's key
+        # --verbose: the counters line, which names the loser's claim
         ctls = [subprocess.Popen([IT2NAV, "run", "--lcm", url, "--key-file", key, "--timeout",
-                                  "2"], stdout=subprocess.DEVNULL, stderr=e) for e in errs]
+                                  "2", "--verbose"], stdout=subprocess.DEVNULL, stderr=e)
+                for e in errs]
         # Both must hear the call: one that subscribes after the first claim
         # never sees it, never claims, and the race is not tested.
         wait_listening([c.pid for c in ctls], p)
@@ -417,7 +418,7 @@ def test_killed_controller_gives_an_aborted_episode_and_an_incomplete_result():
         reader.join(5)
         err = exp.stderr.read()
         assert exp.returncode == 3, (exp.returncode, err)
-        said = [l for l in err.splitlines() if "experiment" in l]
+        said = [l for l in err.splitlines() if l.startswith("error: it2 run:")]
         assert len(said) == 1 and "run incomplete: the controller fell silent" in said[0], err
         r = result(out)
         assert r["complete"] is False and r["eval"] is None, r.get("complete")

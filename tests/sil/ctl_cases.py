@@ -14,8 +14,7 @@ import time
 import lcm
 from it2nav import motor_command_t, sensor_frame_t
 
-from silkit import port
-from silkit import ROOT, lcm_url, lcmwire
+from silkit import ROOT, lcm_url, lcmwire, port
 
 IT2NAV = os.environ.get("IT2NAV_BIN", os.path.join(ROOT, "build", "host", "it2nav"))
 EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`

@@ -6,9 +6,8 @@ import json
 import os
 import subprocess
 
-from silkit import port
 from silkit import (BEAMS, IT2SIM, MAPS, RANGE, ROOT, WHEEL_BASE, Cmd, expected_ranges,
-                    load, run_sim, wheels)
+                    load, port, run_sim, wheels)
 
 ROOM = os.path.join(MAPS, "beams-room.json")  # every beam hits a wall within D
 LANE = os.path.join(MAPS, "lane.json")        # open ahead for 4 m
