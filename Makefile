@@ -58,8 +58,9 @@ FW_LIB   := $(HOST)/libit2fw.a
 FAKE_LIB := $(HOST)/libhalfake.a
 
 # ---- Tests, in three tiers; fragments in mk/ append their executables ----
-#   TESTS_UNIT  CMocka suites and checks of host builds: a C compiler and
-#               libcmocka-dev only (no root, no Python venv, no QEMU)
+#   TESTS_UNIT  CMocka suites and checks of host builds: a C compiler,
+#               libcmocka-dev and python3 with pytest (uart-tests, and
+#               scripts/run-tests reads JUnit XML): no root, no venv, no QEMU
 #   TESTS_SIL   the simulator, the command line and the Python suites
 #   TESTS_MCU   the Cortex-M4F images in QEMU, their link and size checks,
 #               the processor in the loop
