@@ -195,10 +195,12 @@ def test_the_runs_own_signed_messages_replayed_change_nothing():
 # --- the key ------------------------------------------------------------
 
 def run_children(exp, timeout=30.0):
-    """The two programs it2 run started, once both are there."""
+    """The two programs it2 run started, once both are there: a child
+    forked and not yet exec'd still shows it2 run's own command line."""
     t0 = time.monotonic()
+    parent = cmdline(exp.pid)
     while time.monotonic() - t0 < timeout:
-        kids = [c for c in children(exp.pid) if len(cmdline(c)) > 1]
+        kids = [c for c in children(exp.pid) if len(cmdline(c)) > 1 and cmdline(c) != parent]
         if len(kids) == 2:
             return kids
         time.sleep(0.02)
