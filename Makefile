@@ -59,8 +59,8 @@ FAKE_LIB := $(HOST)/libhalfake.a
 
 # ---- Tests, in three tiers; fragments in mk/ append their executables ----
 #   TESTS_UNIT  CMocka suites and checks of host builds: a C compiler,
-#               libcmocka-dev and python3 with pytest (uart-tests, and
-#               scripts/run-tests reads JUnit XML): no root, no venv, no QEMU
+#               libcmocka-dev and python3 (scripts/run-tests reads JUnit
+#               XML with its standard library): no root, no venv, no QEMU
 #   TESTS_SIL   the simulator, the command line and the Python suites
 #   TESTS_MCU   the Cortex-M4F images in QEMU, their link and size checks,
 #               the processor in the loop
