@@ -15,16 +15,13 @@ main not run. Needs the venv's lcm and the generated types on PYTHONPATH.
 """
 import importlib
 import os
-import struct
-import subprocess
 
+import protovectors  # beside this file
 import pytest
 from it2nav import sensor_frame_t
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-VECTORS = {}     # name -> (wire bytes, {field: value})
-ORDER = []       # names in the order printed
 ARGS = {}
 BRIDGE = importlib.import_module("it2lab.mcu.bridge")
 
@@ -38,46 +35,13 @@ def _args(pytestconfig):
         pytest.fail("usage: test_proto.py --vectors PROTO_VECTORS", pytrace=False)
 
 
-def value(text):
-    """An integer, a C99 %a float, or a comma-separated list of them."""
-    if "," in text:
-        return [value(t) for t in text.split(",")]
-    try:
-        return int(text)
-    except ValueError:
-        return float.fromhex(text)
-
-
 def vectors():
-    if not VECTORS:
-        p = subprocess.run([ARGS["vectors"]], capture_output=True, text=True, timeout=30)
-        assert p.returncode == 0, "%s exited %d: %s" % (ARGS["vectors"], p.returncode, p.stderr)
-        for line in p.stdout.splitlines():
-            name, wire, *fields = line.split(" ")
-            VECTORS[name] = (bytes.fromhex(wire), dict(f.split("=", 1) for f in fields))
-            ORDER.append(name)
-        for name, (wire, fields) in VECTORS.items():
-            VECTORS[name] = (wire, {k: value(v) for k, v in fields.items()})
-    return VECTORS
-
-
-def bits(x):
-    return struct.pack("<f", x)
+    """{name: (wire bytes, {field: value})} of the C side's samples."""
+    return {name: (wire, fields) for name, wire, fields in protovectors.read(ARGS["vectors"])}
 
 
 def same(what, got, want):
-    """Equal, floats as float32 bits (so -0.0 differs from 0.0)."""
-    if isinstance(want, list):
-        assert isinstance(got, (list, tuple)) and len(got) == len(want), \
-            "%s: %r, the C side says %r" % (what, got, want)
-        for i, (g, w) in enumerate(zip(got, want)):
-            same("%s[%d]" % (what, i), g, w)
-        return
-    if isinstance(want, float):
-        ok = isinstance(got, float) and bits(got) == bits(want)
-    else:
-        ok = got == want and not isinstance(got, float)
-    assert ok, "%s: the bridge has %r, the firmware's code %r" % (what, got, want)
+    protovectors.same(what, got, want, mine="the bridge")
 
 
 def received(name, kind):
@@ -189,13 +153,14 @@ def test_bye_the_bridge_reads_and_writes_the_firmwares_bytes():
 
 def test_the_bridge_reads_the_whole_stream_in_order_byte_by_byte():
     v = vectors()
-    stream = b"".join(v[n][0] for n in ORDER)
+    order = [name for name, _, _ in protovectors.read(ARGS["vectors"])]
+    stream = b"".join(v[n][0] for n in order)
     rx = BRIDGE.Receiver()
     got = []
     for i in range(len(stream)):
         got += rx.feed(stream[i:i + 1])
     assert rx.corrupt == 0, "%d frames dropped" % rx.corrupt
-    same("frames read", [g[1] for g in got], [v[n][0][4:-4] for n in ORDER])
+    same("frames read", [g[1] for g in got], [v[n][0][4:-4] for n in order])
 
 
 def test_the_bridge_speaks_the_firmwares_protocol_version():

@@ -16,11 +16,11 @@ the venv (PYTHONPATH=tools).
 """
 import os
 import shlex
-import struct
 import subprocess
 import sys
 import tempfile
 
+import protovectors  # beside this file
 import pytest
 
 from it2lab.mcu import errors, uart  # PYTHONPATH=tools
@@ -28,7 +28,6 @@ from it2lab.mcu import errors, uart  # PYTHONPATH=tools
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 ARGS = {}
-VECTORS = []     # (line name, wire bytes, {field: text})
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -40,44 +39,11 @@ def _args(pytestconfig):
         pytest.fail("usage: test_uart.py --vectors PROTO_VECTORS --cc CC", pytrace=False)
 
 
-def value(text):
-    """An integer, a C99 %a float, or a comma-separated list of them."""
-    if "," in text:
-        return [value(t) for t in text.split(",")]
-    try:
-        return int(text)
-    except ValueError:
-        return float.fromhex(text)
-
-
 def vectors():
-    if not VECTORS:
-        p = subprocess.run([ARGS["vectors"]], capture_output=True, text=True, timeout=30)
-        assert p.returncode == 0, "%s exited %d: %s" % (ARGS["vectors"], p.returncode, p.stderr)
-        for line in p.stdout.splitlines():
-            name, wire, *fields = line.split(" ")
-            VECTORS.append((name, bytes.fromhex(wire),
-                            {k: value(v) for k, v in (f.split("=", 1) for f in fields)}))
-    return VECTORS
+    return protovectors.read(ARGS["vectors"])
 
 
-def bits(x):
-    return struct.pack("<f", x)
-
-
-def same(what, got, want):
-    """Equal, floats as float32 bits (so -0.0 differs from 0.0)."""
-    if isinstance(want, (list, tuple)):
-        assert isinstance(got, (list, tuple)) and len(got) == len(want), \
-            "%s: Python has %r, C %r" % (what, got, want)
-        for i, (g, w) in enumerate(zip(got, want)):
-            same("%s[%d]" % (what, i), g, w)
-        return
-    if isinstance(want, float):
-        ok = isinstance(got, float) and bits(got) == bits(want)
-    else:
-        ok = got == want and not isinstance(got, float)
-    assert ok, "%s: Python has %r, C %r" % (what, got, want)
+same = protovectors.same
 
 
 def c_values(msg, printed):
