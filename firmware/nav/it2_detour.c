@@ -94,21 +94,12 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal)
     dt->lost = IT2_DETOUR_CORNER_STEPS; /* no boundary met yet: search, no corner */
     dt->side = 0;
     dt->through = 0;
+    dt->homing = 0;
     dt->behind_seen = 0;
     for (unsigned k = 0; k < 3u; k++) {
         dt->mark_x[k] = 0.0f;
         dt->mark_y[k] = 0.0f;
     }
-}
-
-/* Keep the nearer boundary on its side; on a tie turn the way the goal
- * lies, the boundary then on the other side. */
-static int8_t it2_detour_side(const float x[IT2_N_IN])
-{
-    if (x[0] != x[2]) {
-        return x[0] < x[2] ? 1 : -1;
-    }
-    return x[3] >= 0.0f ? -1 : 1;
 }
 
 static void it2_detour_progress(struct it2_detour *dt, float d_goal)
@@ -118,22 +109,6 @@ static void it2_detour_progress(struct it2_detour *dt, float d_goal)
         dt->stalled = 0;
     } else if (dt->stalled < UINT16_MAX) {
         dt->stalled++;
-    }
-}
-
-/* Start following after a stall or a near hit, stop once closer to the
- * goal than where the boundary was met. */
-static void it2_detour_mode(struct it2_detour *dt, const float x[IT2_N_IN],
-                            float d_goal, float d_min)
-{
-    if (dt->side == 0 && (dt->stalled >= dt->cfg.stall_steps || d_min < dt->cfg.hit_m)) {
-        dt->side = it2_detour_side(x);
-        dt->d_hit = d_goal;
-        dt->stalled = 0;
-        dt->lost = IT2_DETOUR_CORNER_STEPS; /* as at reset */
-    } else if (dt->side != 0 && d_goal < dt->d_hit - dt->cfg.progress_m) {
-        dt->side = 0;
-        dt->stalled = 0;
     }
 }
 
@@ -221,19 +196,17 @@ static int it2_detour_pair(const struct it2_detour_scan *sc, unsigned a, unsigne
     return 1;
 }
 
-int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
-                   float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap)
+static int it2_detour_gap_of(const struct it2_detour_scan *sc, float range_max, float keep_m,
+                             float gx, float gy, float reach_m, struct it2_gap *gap)
 {
-    struct it2_detour_scan sc;
     struct it2_gap g;
     float best = reach_m * reach_m, d2;
     int found = 0;
-    it2_detour_scan(ranges, behind, range_max, keep_m, &sc);
     /* two free beams at least: one alone says nothing of the width */
     for (unsigned a = 0; a + 3u < IT2_DETOUR_SCAN; a++) {
         for (unsigned b = a + 3u; b < IT2_DETOUR_SCAN; b++) {
-            if (!(sc.r[a] < range_max && sc.r[b] < range_max) ||
-                !it2_detour_pair(&sc, a, b, keep_m, gx, gy, &d2, &g)) {
+            if (!(sc->r[a] < range_max && sc->r[b] < range_max) ||
+                !it2_detour_pair(sc, a, b, keep_m, gx, gy, &d2, &g)) {
                 continue;
             }
             if (d2 < best) {
@@ -244,6 +217,14 @@ int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float r
         }
     }
     return found;
+}
+
+int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
+                   float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap)
+{
+    struct it2_detour_scan sc;
+    it2_detour_scan(ranges, behind, range_max, keep_m, &sc);
+    return it2_detour_gap_of(&sc, range_max, keep_m, gx, gy, reach_m, gap);
 }
 
 /* The range of the point fan end k's beam hit, or of the one it hit last
@@ -287,6 +268,35 @@ void it2_detour_drove(struct it2_detour *dt, unsigned action, float step_m)
         dt->mark_x[k] = c * dx + s * dy;
         dt->mark_y[k] = c * dy - s * dx;
     }
+}
+
+/* How far the robot's centre can go from where it is along the unit
+ * direction (ux, uy), up to len_m, keeping keep_m from every obstacle
+ * point a beam saw: a disc's reach, not a ray's, so a beam that grazes an
+ * edge does not count as a way past it. */
+static float it2_detour_clear_of(float hx, float hy, float ux, float uy, float keep_m,
+                                 float t)
+{
+    float along = hx * ux + hy * uy, lat = hx * uy - hy * ux;
+    float lat2 = lat * lat, k2 = keep_m * keep_m;
+    if (along > 0.0f && lat2 < k2) {
+        float stop = along - it2_sqrtf(k2 - lat2);
+        t = stop < t ? stop : t;
+    }
+    return t > 0.0f ? t : 0.0f;
+}
+
+static float it2_detour_clear(const struct it2_detour_scan *sc, float ux, float uy,
+                              float keep_m, float len_m)
+{
+    float t = len_m;
+    for (unsigned i = 1u; i <= HAL_BEAMS; i++) {
+        if (sc->free[i] < sc->r[i]) { /* the beam hit something */
+            t = it2_detour_clear_of(sc->r[i] * sc->c[i], sc->r[i] * sc->s[i], ux, uy,
+                                    keep_m, t);
+        }
+    }
+    return t;
 }
 
 /* The goal in the robot frame from its distance and bearing / pi. */
@@ -335,21 +345,134 @@ static unsigned it2_detour_aim(float x, float y)
     return best;
 }
 
+/* What one frame shows of the way to the goal, made once per step and only
+ * when a rule reads it: the beams as the gap rule reads them, the goal in
+ * the robot frame, and how far the robot's disc can go straight at it
+ * (0 when the goal lies outside the fan, where the beams show nothing). */
+struct it2_detour_view {
+    struct it2_detour_scan sc;
+    float gx;
+    float gy;
+    float clear;
+};
+
+static void it2_detour_view(struct it2_detour_view *v, const struct it2_detour *dt,
+                            const float ranges[HAL_BEAMS],
+                            const float behind[2], float bearing, float range_max,
+                            float d_goal)
+{
+    it2_detour_scan(ranges, behind, range_max, IT2_DETOUR_KEEP_M, &v->sc);
+    it2_detour_goal(d_goal, bearing, &v->gx, &v->gy);
+    v->clear = 0.0f;
+    if (bearing >= -0.5f && bearing <= 0.5f && d_goal > 0.0f) {
+        float len = d_goal < range_max ? d_goal : range_max;
+        float ux = v->gx / d_goal, uy = v->gy / d_goal;
+        v->clear = it2_detour_clear(&v->sc, ux, uy, IT2_DETOUR_KEEP_M, len);
+        /* the edges remembered behind the fan count as obstacle points too */
+        for (unsigned k = 0; k < 2u; k++) {
+            if (behind[k] < range_max) {
+                v->clear = it2_detour_clear_of(dt->mark_x[k], dt->mark_y[k], ux, uy,
+                                               IT2_DETOUR_KEEP_M, v->clear);
+            }
+        }
+    }
+}
+
+/* The disc can go straight at the goal for len_m, or all the way. */
+static int it2_detour_free(const struct it2_detour_view *v, float d_goal, float len_m)
+{
+    return v->clear >= (d_goal < len_m ? d_goal : len_m);
+}
+
+/* The end of the obstacle across the goal's way, walking the beams from
+ * the goal's towards one end of the fan (dir +1: left, -1: right) until
+ * one shows free space beyond, by the robot's width: TangentBug's |x - O|
+ * + |O - goal| for the last obstacle point O, plus range_max when the fan
+ * ends first (the obstacle may go on). A negative value: the goal's beam
+ * hit nothing. */
+static float it2_detour_end_cost(const struct it2_detour_view *v, unsigned ig, int dir,
+                                 float range_max)
+{
+    const struct it2_detour_scan *sc = &v->sc;
+    if (!(sc->r[ig] < range_max)) {
+        return -1.0f;
+    }
+    unsigned i = ig, last = dir > 0 ? HAL_BEAMS : 1u;
+    float extra = range_max;
+    while (i != last) {
+        unsigned j = dir > 0 ? i + 1u : i - 1u;
+        if (!(sc->r[j] < range_max) || sc->r[j] > sc->r[i] + 2.0f * IT2_DETOUR_KEEP_M) {
+            extra = 0.0f;
+            break;
+        }
+        i = j;
+    }
+    float ox = sc->r[i] * sc->c[i], oy = sc->r[i] * sc->s[i];
+    float dx = v->gx - ox, dy = v->gy - oy;
+    return sc->r[i] + it2_sqrtf(dx * dx + dy * dy) + extra;
+}
+
+/* The side to keep the boundary on when a follow starts: round the end of
+ * the obstacle across the goal's way that the beams show nearer by way of
+ * it (going round the left end keeps the boundary on the right); when the
+ * goal's beam hit nothing or both ends cost the same, the nearer boundary
+ * on its side, on a tie the robot turning the way the goal lies. */
+static int8_t it2_detour_side(const struct it2_detour_view *v, const float x[IT2_N_IN],
+                              float range_max)
+{
+    float bearing = x[3];
+    if (bearing >= -0.5f && bearing <= 0.5f) {
+        unsigned ig = 1u + (unsigned)((bearing + 0.5f) * (float)(HAL_BEAMS - 1) + 0.5f);
+        float left = it2_detour_end_cost(v, ig, 1, range_max);
+        float right = it2_detour_end_cost(v, ig, -1, range_max);
+        if (left >= 0.0f && left != right) {
+            return left < right ? -1 : 1;
+        }
+    }
+    if (x[0] != x[2]) {
+        return x[0] < x[2] ? 1 : -1;
+    }
+    return bearing >= 0.0f ? -1 : 1;
+}
+
+/* Start following after a stall or a near hit while the disc cannot go
+ * straight at the goal (near a boundary, within the follower's reach; after
+ * a stall, within the beams' range); stop once the way at the goal is free
+ * within the follower's reach and either the robot is closer to the goal
+ * than where it met the boundary (Bug) or the free way reaches a point
+ * nearer the goal than the best so far (TangentBug). */
+static void it2_detour_mode(struct it2_detour *dt, const struct it2_detour_view *v,
+                            const float x[IT2_N_IN], float range_max, float d_goal,
+                            float d_min)
+{
+    const float reach = 2.0f * dt->cfg.follow_m, p = dt->cfg.progress_m;
+    if (dt->side == 0) {
+        int stall = dt->stalled >= dt->cfg.stall_steps && !it2_detour_free(v, d_goal, range_max);
+        int hit = d_min < dt->cfg.hit_m && !it2_detour_free(v, d_goal, reach);
+        if (stall || hit) {
+            dt->side = it2_detour_side(v, x, range_max);
+            dt->d_hit = d_goal;
+            dt->stalled = 0;
+            dt->lost = IT2_DETOUR_CORNER_STEPS; /* as at reset */
+        }
+    } else if (it2_detour_free(v, d_goal, reach) &&
+               (d_goal < dt->d_hit - p || d_goal - v->clear < dt->d_best - p)) {
+        dt->side = 0;
+        dt->stalled = 0;
+        dt->homing = 1;
+    }
+}
+
 /* A passable gap through which a point nearer the goal than the best so
  * far is seen, while a detour is under way or the goal is blocked: steer
  * for it (1, *action set). */
-static int it2_detour_gap_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
-                               const float behind[2], float bearing, float range_max,
-                               float d_goal, unsigned *action)
+static int it2_detour_gap_step(struct it2_detour *dt, const struct it2_detour_view *v,
+                               float range_max, unsigned *action)
 {
     struct it2_gap gap;
-    float gx, gy, reach = dt->d_best - dt->cfg.progress_m;
+    float reach = dt->d_best - dt->cfg.progress_m;
     if (!(reach > 0.0f) ||
-        !(dt->side != 0 || it2_detour_blocked(dt, ranges, bearing, d_goal))) {
-        return 0;
-    }
-    it2_detour_goal(d_goal, bearing, &gx, &gy);
-    if (!it2_detour_gap(ranges, behind, range_max, IT2_DETOUR_KEEP_M, gx, gy, reach, &gap)) {
+        !it2_detour_gap_of(&v->sc, range_max, IT2_DETOUR_KEEP_M, v->gx, v->gy, reach, &gap)) {
         return 0;
     }
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
@@ -373,7 +496,19 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
         it2_detour_behind(dt, IT2_DETOUR_BEHIND_RIGHT, ranges, range_max),
         it2_detour_behind(dt, IT2_DETOUR_BEHIND_LEFT, ranges, range_max),
     };
-    if (it2_detour_gap_step(dt, ranges, behind, x[3], range_max, d_goal, action)) {
+    int blocked = it2_detour_blocked(dt, ranges, x[3], d_goal);
+    if (dt->side == 0 && !dt->homing && dt->stalled < dt->cfg.stall_steps / 2u &&
+        !(d_min < dt->cfg.hit_m)) {
+        return 0; /* the policy acts, and no rule needs the frame read further */
+    }
+    struct it2_detour_view v;
+    it2_detour_view(&v, dt, ranges, behind, x[3], range_max, d_goal);
+    /* a gap while following, or when the policy has made no progress
+     * towards a blocked goal for half a stall: an open map's policy,
+     * going round what blocks the goal, is left alone */
+    int wants_gap = dt->side != 0 || (blocked && dt->stalled >= dt->cfg.stall_steps / 2u);
+    if (wants_gap && !it2_detour_free(&v, d_goal, 2.0f * dt->cfg.follow_m) &&
+        it2_detour_gap_step(dt, &v, range_max, action)) {
         return 1;
     }
     const float aim_x = dt->mark_x[IT2_DETOUR_AIM], aim_y = dt->mark_y[IT2_DETOUR_AIM];
@@ -385,9 +520,19 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
     }
     if (dt->through == 2u) {
         dt->side = 0; /* past the point beyond the gap it was in: through, the detour is over */
+        dt->homing = 1;
     }
     dt->through = 0; /* lost from short of it: the follow goes on */
-    it2_detour_mode(dt, x, d_goal, d_min);
+    it2_detour_mode(dt, &v, x, range_max, d_goal, d_min);
+    if (dt->side == 0 && dt->homing) {
+        /* TangentBug's motion to the goal after a detour: straight at it
+         * while the disc's way there is free, as far as the beams see */
+        if (it2_detour_free(&v, d_goal, range_max)) {
+            *action = it2_detour_aim(v.gx, v.gy);
+            return 1;
+        }
+        dt->homing = 0;
+    }
     if (dt->side == 0) {
         return 0;
     }

@@ -1,27 +1,36 @@
 /* Boundary following for maps that need a detour away from the goal (a
- * U-shaped trap, a wall with one gap): an option, off by default
- * (docs/results.md, "Detours").
+ * U-shaped trap, a wall with one gap): on by default (docs/results.md,
+ * "Detours"); it takes over only while the robot's disc cannot go straight
+ * at the goal, so on an open map the policy drives alone.
  *
  * The learned policy is reactive: it heads for the goal and avoids what
  * its sectors see, so a trap whose way out leads away from the goal holds
- * it. This layer is the other half of a Bug planner around that policy:
- * when the robot has not come closer to the goal than its best for
- * stall_steps steps, it follows the boundary in front of it with a fixed
- * rule (keep follow_m from it on one side), until it is closer to the goal
- * than where it met the boundary (Bug's leave rule); then the policy acts
- * again. It also takes over when the robot comes within hit_m of an
- * obstacle (Bug's hit point), which a policy creeping along a boundary
- * towards the goal never counts as a stall. While it follows, or while
- * the policy acts with the goal blocked close ahead, a gap the beams show
- * passable (wider than the robot's diameter plus IT2_DETOUR_GAP_CLEAR_M
- * each side) through which the robot can reach a point nearer the goal
- * than its best is steered through (TangentBug's leave rule); a follow
- * ends once through it. The obstacle point each end beam of the fan hit
- * last, and the aim point beyond a gap, are kept for a few steps by dead
- * reckoning from the actions driven (it2_detour_drove), so a gap passed
- * abeam, its near edge just behind the fan, is seen, and a robot in a gap
- * drives on until past it. Needs no map and no pose: the beams, goal
- * distance and bearing (docs/model.md, "Detour layer"). */
+ * it. This layer is the other half of a Bug planner around that policy.
+ * "Free": the robot's disc (radius plus IT2_DETOUR_GAP_CLEAR_M) can go
+ * straight at the goal, the goal within the fan, keeping clear of every
+ * obstacle point the beams saw (a disc's reach, not a ray's). When the
+ * robot has not come closer to the goal than its best for stall_steps
+ * steps and the goal is not free as far as the beams see, or it comes
+ * within hit_m of an obstacle and the goal is not free within 2 follow_m
+ * (Bug's hit point), it follows the boundary with a fixed rule (keep
+ * follow_m from it on one side: the side that takes it round the end of
+ * the obstacle across the goal's way nearer by way of that end,
+ * TangentBug's |x - O| + |O - goal|). It leaves once the goal is free
+ * within 2 follow_m and either it is closer to the goal than where it met
+ * the boundary (Bug) or the free way reaches a point nearer the goal than
+ * its best (TangentBug), and then drives straight at the goal while the
+ * way stays free (TangentBug's motion to the goal); then the policy acts
+ * again. While it follows, or while the policy has made no progress for
+ * half a stall with the goal blocked close ahead, and the goal is not free
+ * within 2 follow_m, a gap the beams show passable (wider than the disc)
+ * through which the robot can reach a point nearer the goal than its best
+ * is steered through; a follow ends once through it. The obstacle point
+ * each end beam of the fan hit last, and the aim point beyond a gap, are
+ * kept for a few steps by dead reckoning from the actions driven
+ * (it2_detour_drove), so a gap passed abeam, its near edge just behind the
+ * fan, is seen, and a robot in a gap drives on until past it. Needs no map
+ * and no pose: the beams, goal distance and bearing (docs/model.md,
+ * "Detour layer"). */
 #ifndef IT2_DETOUR_H
 #define IT2_DETOUR_H
 
@@ -36,7 +45,7 @@ struct it2_detour_cfg {
     float hit_m;          /* nearer than this to an obstacle: follow at once, m */
 };
 
-/* Off (stall_steps IT2_DETOUR_STALL_STEPS = 0), IT2_DETOUR_* for the rest. */
+/* IT2_DETOUR_* (stall_steps IT2_DETOUR_STALL_STEPS; 0 would be off). */
 void it2_detour_cfg_default(struct it2_detour_cfg *cfg);
 
 struct it2_detour {
@@ -47,6 +56,7 @@ struct it2_detour {
     uint8_t lost;         /* steps since the boundary was last in reach */
     int8_t side;          /* 0: the policy acts; +1 boundary kept on the left, -1 right */
     uint8_t through;      /* a detour steering for a gap: 1 short of it, 2 in it */
+    uint8_t homing;       /* 1: a detour ended, straight at the goal while the way is free */
     uint8_t behind_seen;  /* bit k: mark k (IT2_DETOUR_BEHIND_*) holds a point */
     /* Points kept in the robot frame (metres, x forward, y left) and
      * carried by it2_detour_drove: [IT2_DETOUR_BEHIND_*] the point each

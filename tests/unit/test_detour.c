@@ -70,23 +70,31 @@ static int steps_to_follow(struct it2_detour *dt, const float x[IT2_N_IN], int l
     return 0;
 }
 
-/* A layer that has just started following, the boundary on its left. */
+/* A layer that has just started following, the boundary on its left,
+ * the goal behind on the right (outside the fan: never free). */
 static struct it2_detour following_left(float x[IT2_N_IN])
 {
     struct it2_detour dt = detour_on(5u);
-    state(0.7f, 2.0f, 5.0f, -0.3f, x);
+    state(0.7f, 2.0f, 5.0f, -0.8f, x);
     assert_int_equal(steps_to_follow(&dt, x, 10), 5);
     return dt;
 }
 
-static void test_off_by_default_never_takes_over(void **state_)
+static void test_on_by_default_after_fifty_steps(void **state_)
+{
+    struct it2_detour_cfg cfg;
+    it2_detour_cfg_default(&cfg);
+    assert_int_equal(cfg.stall_steps, 50);
+}
+
+static void test_off_at_zero_stall_steps_never_takes_over(void **state_)
 {
     struct it2_detour_cfg cfg;
     struct it2_detour dt;
     float x[IT2_N_IN];
     unsigned a = 99u;
     it2_detour_cfg_default(&cfg);
-    assert_int_equal(cfg.stall_steps, 0);
+    cfg.stall_steps = 0u;
     it2_detour_init(&dt, &cfg);
     state(0.5f, 0.5f, 0.5f, 0.0f, x);
     for (int i = 0; i < 1000; i++) {
@@ -127,18 +135,29 @@ static void test_creeping_closer_by_less_than_progress_counts_as_stalled(void **
     assert_int_equal(n, 19); /* 0.076 m in 19 steps: no new best by 0.1 m */
 }
 
-static void test_the_nearer_side_is_the_boundary_followed(void **state_)
+static void test_with_the_goal_outside_the_fan_the_nearer_side_is_the_boundary_followed(void **state_)
 {
     struct it2_detour dt = detour_on(5u);
     float x[IT2_N_IN];
-    state(5.0f, 2.0f, 0.7f, -0.3f, x);
+    state(5.0f, 2.0f, 0.7f, 0.8f, x);
     steps_to_follow(&dt, x, 10);
     assert_int_equal(dt.side, -1);
     dt = following_left(x);
     assert_int_equal(dt.side, 1);
 }
 
-static void test_on_a_tie_the_robot_turns_the_way_the_goal_lies(void **state_)
+static void test_the_follow_goes_round_the_end_of_the_obstacle_the_fan_shows(void **state_)
+{
+    struct it2_detour dt = detour_on(5u);
+    float x[IT2_N_IN];
+    /* the goal 54 deg right behind the right sector's boundary, which runs
+     * on out of the fan; its left end meets open space at the front */
+    state(5.0f, 2.0f, 0.7f, -0.3f, x);
+    steps_to_follow(&dt, x, 10);
+    assert_int_equal(dt.side, -1); /* round the left end: the boundary on the right */
+}
+
+static void test_with_no_end_in_sight_the_robot_turns_the_way_the_goal_lies(void **state_)
 {
     struct it2_detour dt = detour_on(5u);
     float x[IT2_N_IN];
@@ -160,6 +179,17 @@ static void test_coming_within_hit_range_follows_at_once(void **state_)
     assert_int_equal(dt.side, 1);
 }
 
+static void test_a_stall_with_the_goal_free_is_left_to_the_policy(void **state_)
+{
+    struct it2_detour dt = detour_on(20u);
+    float x[IT2_N_IN];
+    state(0.6f, 5.0f, 5.0f, 0.0f, x); /* the goal 4 m ahead, nothing in the way */
+    unsigned a = 99u;
+    for (int i = 0; i < 100; i++) {
+        assert_int_equal(step(&dt, x, 4.0f, &a), 0);
+    }
+}
+
 static void test_just_outside_hit_range_waits_for_the_stall(void **state_)
 {
     struct it2_detour dt = detour_on(50u);
@@ -168,14 +198,49 @@ static void test_just_outside_hit_range_waits_for_the_stall(void **state_)
     assert_int_equal(steps_to_follow(&dt, x, 100), 50);
 }
 
+static void test_following_goes_on_while_the_goal_is_blocked_close_ahead(void **state_)
+{
+    float x[IT2_N_IN];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    state(0.7f, 1.0f, 5.0f, 0.0f, x); /* closer than where it met the boundary, a wall 1 m ahead */
+    assert_int_equal(step(&dt, x, 5.5f, &a), 1);
+    assert_int_equal(dt.side, 1);
+}
+
 static void test_stops_following_once_closer_than_where_it_met_the_boundary(void **state_)
 {
     float x[IT2_N_IN];
     unsigned a;
     struct it2_detour dt = following_left(x);
-    assert_int_equal(step(&dt, x, 7.5f, &a), 1);  /* away from the goal */
-    assert_int_equal(step(&dt, x, 5.95f, &a), 1); /* not by 0.1 m */
+    state(0.7f, 2.0f, 5.0f, 0.0f, x); /* free within 2 follow_m, blocked beyond */
+    assert_int_equal(step(&dt, x, 7.7f, &a), 1);  /* away from the goal */
+    assert_int_equal(step(&dt, x, 7.65f, &a), 1); /* no nearer than the best by way of it */
     assert_int_equal(step(&dt, x, 5.85f, &a), 0);
+    assert_int_equal(dt.side, 0);
+}
+
+static void test_stops_following_once_the_free_way_reaches_nearer_than_the_best(void **state_)
+{
+    float x[IT2_N_IN];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    state(0.7f, 5.0f, 5.0f, 0.0f, x); /* the goal ahead, free as far as the beams see */
+    assert_int_equal(step(&dt, x, 7.5f, &a), 1); /* 2.5 m at most from it by that way */
+    assert_int_equal(dt.side, 0);
+    assert_int_equal(a, STRAIGHT); /* straight at the goal */
+}
+
+static void test_after_a_detour_the_policy_acts_once_the_way_is_blocked(void **state_)
+{
+    float x[IT2_N_IN];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    state(0.7f, 5.0f, 5.0f, 0.0f, x);
+    assert_int_equal(step(&dt, x, 7.5f, &a), 1);
+    state(0.7f, 1.0f, 5.0f, 0.0f, x);
+    assert_int_equal(step(&dt, x, 7.4f, &a), 0);
+    assert_int_equal(dt.homing, 0);
 }
 
 /* The action of one following step with the boundary on the left. */
@@ -184,7 +249,7 @@ static unsigned follow_left(float left, float front)
     struct it2_detour dt = detour_on(1u);
     float x[IT2_N_IN];
     unsigned a = 99u;
-    state(left, front, 5.0f, -0.3f, x);
+    state(left, front, 5.0f, -0.8f, x);
     assert_int_equal(step(&dt, x, 6.0f, &a), 1);
     return a;
 }
@@ -214,9 +279,9 @@ static void test_lost_boundary_is_a_corner_to_turn_round_then_a_search(void **st
     struct it2_detour dt = detour_on(1u);
     float x[IT2_N_IN];
     unsigned a;
-    state(0.7f, 3.0f, 5.0f, -0.3f, x);
+    state(0.7f, 3.0f, 5.0f, -0.8f, x);
     step(&dt, x, 6.0f, &a);
-    state(5.0f, 5.0f, 5.0f, -0.3f, x);
+    state(5.0f, 5.0f, 5.0f, -0.8f, x);
     for (int i = 0; i < 6; i++) {
         assert_int_equal(step(&dt, x, 6.0f, &a), 1);
         assert_int_equal(a, LEFT30);
@@ -362,7 +427,7 @@ static struct it2_detour in_a_gap_out_of_sight(float r[HAL_BEAMS], float x[IT2_N
     unsigned a;
     struct it2_detour dt = following_left(x);
     wall_ahead(0.3f, -0.5f, 0.5f, r);
-    sectors_of(r, 0.0f, x);
+    sectors_of(r, 0.25f, x); /* the goal 45 deg left: no straight way through */
     assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
     assert_int_equal(dt.through, 2);
     it2_detour_drove(&dt, STRAIGHT, 0.3f);
@@ -383,13 +448,14 @@ static void test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond(void **
     assert_int_equal(dt.side, 1);
 }
 
-static void test_past_the_point_beyond_the_gap_the_detour_ends(void **state_)
+static void test_past_the_point_beyond_the_gap_the_detour_ends_straight_at_the_goal(void **state_)
 {
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a;
     struct it2_detour dt = in_a_gap_out_of_sight(r, x);
     it2_detour_drove(&dt, STRAIGHT, 1.2f);
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 0);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.9f, D, &a), 1);
+    assert_int_equal(a, STRAIGHT); /* the goal ahead, nothing in the way */
     assert_int_equal(dt.side, 0);
     assert_int_equal(dt.through, 0);
 }
@@ -465,13 +531,16 @@ static void test_a_reset_forgets_the_edges_behind_the_fan(void **state_)
     assert_int_equal(dt.behind_seen, 0);
 }
 
-static void test_a_blocked_goal_steers_for_a_gap_before_any_stall(void **state_)
+static void test_a_blocked_goal_steers_for_a_gap_after_half_a_stall(void **state_)
 {
     struct it2_detour dt = detour_on(50u);
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a = 99u;
     wall_ahead(1.0f, 0.6f, 1.6f, r); /* the goal ahead behind the wall, a gap to the left */
     sectors_of(r, 0.0f, x);
+    for (int i = 1; i < 25; i++) {
+        assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 0);
+    }
     assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
     assert_true(a == LEFT30 || a == LEFT15);
     assert_int_equal(dt.side, 0); /* no detour under way */
@@ -488,18 +557,41 @@ static void test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy(void **s
     assert_int_equal(a, 99u);
 }
 
+static void test_a_beam_grazing_an_edge_is_no_way_for_the_robot(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    /* a wall 1 m ahead, the goal beam alone seeing past it: a slot the
+     * ray passes, the robot's disc not */
+    for (int i = 0; i < HAL_BEAMS; i++) {
+        r[i] = i == 7 ? D : 1.0f / cosf(beam_rad(i)) < D ? 1.0f / cosf(beam_rad(i)) : D;
+    }
+    sectors_of(r, 0.0f, x);
+    x[0] = 0.7f / D; /* the followed wall on the left */
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 5.0f, 0.7f, &a), 1);
+    assert_int_equal(dt.side, 1); /* not free: the follow goes on */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_off_by_default_never_takes_over),
+        cmocka_unit_test(test_on_by_default_after_fifty_steps),
+        cmocka_unit_test(test_off_at_zero_stall_steps_never_takes_over),
         cmocka_unit_test(test_follows_after_stall_steps_without_progress),
         cmocka_unit_test(test_progress_towards_the_goal_postpones_following),
         cmocka_unit_test(test_creeping_closer_by_less_than_progress_counts_as_stalled),
-        cmocka_unit_test(test_the_nearer_side_is_the_boundary_followed),
-        cmocka_unit_test(test_on_a_tie_the_robot_turns_the_way_the_goal_lies),
+        cmocka_unit_test(test_with_the_goal_outside_the_fan_the_nearer_side_is_the_boundary_followed),
+        cmocka_unit_test(test_the_follow_goes_round_the_end_of_the_obstacle_the_fan_shows),
+        cmocka_unit_test(test_with_no_end_in_sight_the_robot_turns_the_way_the_goal_lies),
         cmocka_unit_test(test_coming_within_hit_range_follows_at_once),
+        cmocka_unit_test(test_a_stall_with_the_goal_free_is_left_to_the_policy),
         cmocka_unit_test(test_just_outside_hit_range_waits_for_the_stall),
+        cmocka_unit_test(test_following_goes_on_while_the_goal_is_blocked_close_ahead),
         cmocka_unit_test(test_stops_following_once_closer_than_where_it_met_the_boundary),
+        cmocka_unit_test(test_stops_following_once_the_free_way_reaches_nearer_than_the_best),
+        cmocka_unit_test(test_after_a_detour_the_policy_acts_once_the_way_is_blocked),
+        cmocka_unit_test(test_a_beam_grazing_an_edge_is_no_way_for_the_robot),
         cmocka_unit_test(test_boundary_ahead_turns_hard_away_from_the_followed_side),
         cmocka_unit_test(test_boundary_too_far_turns_towards_it),
         cmocka_unit_test(test_boundary_too_near_turns_away_from_it),
@@ -513,13 +605,13 @@ int main(void)
         cmocka_unit_test(test_following_turns_into_a_passable_gap_towards_the_goal),
         cmocka_unit_test(test_following_passes_a_gap_too_narrow_for_the_robot),
         cmocka_unit_test(test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond),
-        cmocka_unit_test(test_past_the_point_beyond_the_gap_the_detour_ends),
+        cmocka_unit_test(test_past_the_point_beyond_the_gap_the_detour_ends_straight_at_the_goal),
         cmocka_unit_test(test_a_gap_lost_from_short_of_it_leaves_the_follow_going),
         cmocka_unit_test(test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot),
         cmocka_unit_test(test_an_edge_the_end_beam_hit_stands_once_it_is_behind_the_fan),
         cmocka_unit_test(test_an_edge_more_than_a_beam_spacing_behind_is_forgotten),
         cmocka_unit_test(test_a_reset_forgets_the_edges_behind_the_fan),
-        cmocka_unit_test(test_a_blocked_goal_steers_for_a_gap_before_any_stall),
+        cmocka_unit_test(test_a_blocked_goal_steers_for_a_gap_after_half_a_stall),
         cmocka_unit_test(test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
