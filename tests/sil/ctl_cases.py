@@ -462,17 +462,17 @@ def u_trap_run(out, *extra):
 
 
 @case
-def test_without_the_detour_option_the_u_trap_holds_the_greedy_robot():
+def test_with_the_detour_layer_off_the_u_trap_holds_the_greedy_robot():
     with tempfile.TemporaryDirectory() as tmp:
-        r = u_trap_run(tmp)
+        r = u_trap_run(tmp, "--detour-stall", "0")
         assert r["config"]["controller"]["detour.stall_steps"] == 0
         assert r["eval"]["outcome"] != "goal", r["eval"]["outcome"]
 
 
 @case
-def test_the_detour_option_takes_the_greedy_robot_out_of_the_u_trap():
+def test_at_the_defaults_the_greedy_robot_leaves_the_u_trap():
     with tempfile.TemporaryDirectory() as tmp:
-        r = u_trap_run(tmp, "--detour-stall", "50")
+        r = u_trap_run(tmp)
         assert r["config"]["controller"]["detour.stall_steps"] == 50, r["config"]
         ev = r["eval"]
         assert ev["outcome"] == "goal", ev["outcome"]
@@ -486,16 +486,16 @@ def narrow_gap_run(out, *extra):
 
 
 @case
-def test_without_the_detour_option_the_narrow_gap_holds_the_greedy_robot():
+def test_with_the_detour_layer_off_the_narrow_gap_holds_the_greedy_robot():
     with tempfile.TemporaryDirectory() as tmp:
-        r = narrow_gap_run(tmp)
+        r = narrow_gap_run(tmp, "--detour-stall", "0")
         assert r["eval"]["outcome"] != "goal", r["eval"]["outcome"]
 
 
 @case
-def test_the_detour_option_takes_the_greedy_robot_through_the_narrow_gap():
+def test_at_the_defaults_the_greedy_robot_passes_the_narrow_gap_inside_it():
     with tempfile.TemporaryDirectory() as tmp:
-        ev = narrow_gap_run(tmp, "--detour-stall", "50")["eval"]
+        ev = narrow_gap_run(tmp)["eval"]
         assert ev["outcome"] == "goal", ev["outcome"]
         # the wall at y 4.85 .. 5.15 is open only for x in 4.5 .. 5.5
         crossing = [x for x, y in ev["path"] if 4.85 <= y <= 5.15]
