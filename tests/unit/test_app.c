@@ -417,13 +417,13 @@ static void test_following_a_boundary_drives_by_its_rule_and_learns_nothing(void
     for (int s = 0; s < 6; s++) {
         struct hal_frame f = frame(s, 0, s);
         f.goal_dist_m = 8.0f;         /* no progress */
-        for (int i = 0; i < 5; i++) {
-            f.ranges_m[i] = 1.0f;     /* the right sector: a boundary too far */
+        for (int i = 0; i < 10; i++) {
+            f.ranges_m[i] = 1.0f;     /* a boundary right and ahead, across the goal's way */
         }
         assert_int_equal(it2_app_step(&app, &f, &c), IT2_OK);
-        /* the stub's policy goes straight; from the third step the goal on
-         * the left (0.1 rad) has the layer keep the boundary on the right
-         * and turn 15 deg towards it */
+        /* the stub's policy goes straight; from the third step the layer
+         * goes round the boundary's open end on the left, keeps it on the
+         * right and turns 15 deg towards it (too far) */
         assert_int_equal(c.action, s < 2 ? 2 : 3);
     }
     assert_int_equal(model_store.n_updates, 1);
