@@ -48,6 +48,16 @@ MCU_FW_OBJS   := $(FW_SRCS:%.c=$(MCU)/obj/%.o)
 MCU_FW_LIB    := $(MCU)/libit2fw.a
 MCU_HAL_SRCS  := $(filter-out hal/mcu/main.c,$(sort $(wildcard hal/mcu/*.c)))
 MCU_HAL_OBJS  := $(MCU_HAL_SRCS:%.c=$(MCU)/obj/%.o)
+# Compiled for size rather than speed: the binding (its pace is the
+# link's), what runs only at boot or on a parameter load or save, and the
+# detour layer, whose rules run on few control steps (the control step's
+# budgets, make size, hold with it so).
+MCU_OS_SRCS := $(MCU_HAL_SRCS) hal/mcu/main.c firmware/nav/it2_detour.c \
+               firmware/app/it2_options.c firmware/app/it2_options_parse.c \
+               firmware/params/it2_blob.c firmware/common/it2_strerror.c \
+               firmware/common/it2_rng.c
+$(MCU_OS_SRCS:%.c=$(MCU)/obj/%.o): MCU_CFLAGS += -Os
+$(MCU_OS_SRCS:%.c=$(MCU)/obj/%.o): mk/mcu.mk
 MCU_BOARD_OBJS := $(patsubst %,$(MCU)/obj/%.o,$(basename $(BOARD_SRCS)))
 MCU_BASE_OBJS := $(MCU_BOARD_OBJS) $(MCU_HAL_OBJS)
 MCU_MAIN_OBJ  := $(MCU)/obj/hal/mcu/main.o

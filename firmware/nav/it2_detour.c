@@ -32,41 +32,30 @@ static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
     (1.0f - IT2_DETOUR_SPACING_A2 / 2.0f * \
                 (1.0f - IT2_DETOUR_SPACING_A2 / 12.0f * (1.0f - IT2_DETOUR_SPACING_A2 / 30.0f)))
 
-/* Direction of scan entry i (beam i - 1) in the robot frame (x forward,
- * y left), made here rather than kept: static RAM is the scarcer on the
- * MCU. */
-static void it2_detour_dir(unsigned i, float *s, float *c)
-{
-    const float step = IT2_DETOUR_SPACING_RAD;
-    float a = (float)((int)i - 1) * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
-    it2_sincosf(a, s, c);
-}
-
 /* A frame's beams as the gap rule reads them: ranges capped at D, how far
  * along each the robot's centre can go (keep short of what it hit), and
- * the directions. */
+ * the directions of beams 1 .. HAL_BEAMS (entry i: beam i - 1; the ends'
+ * are never read: an end's edge is put on its neighbour's, as every edge
+ * is). */
 struct it2_detour_scan {
     float r[IT2_DETOUR_SCAN];
     float free[IT2_DETOUR_SCAN];
-    float c[IT2_DETOUR_SCAN];
-    float s[IT2_DETOUR_SCAN];
+    const float *c;
+    const float *s;
 };
+#define IT2_DETOUR_C(sc, i) ((sc)->c[(i) - 1u])
+#define IT2_DETOUR_S(sc, i) ((sc)->s[(i) - 1u])
 
-static void it2_detour_scan(const float ranges[HAL_BEAMS], const float behind[2],
-                            float range_max, float keep_m, struct it2_detour_scan *sc)
+static void it2_detour_scan(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                            const float behind[2], float range_max, float keep_m,
+                            struct it2_detour_scan *sc)
 {
+    sc->c = dt->beam_c;
+    sc->s = dt->beam_s;
     for (unsigned i = 0; i < IT2_DETOUR_SCAN; i++) {
-        float r;
-        if (i == 0u || i == HAL_BEAMS + 1u) {
-            /* an end's direction is never read: its edge is put on its
-             * neighbour's, as every edge is */
-            r = behind[i == 0u ? IT2_DETOUR_BEHIND_RIGHT : IT2_DETOUR_BEHIND_LEFT];
-            sc->s[i] = 0.0f;
-            sc->c[i] = 0.0f;
-        } else {
-            r = ranges[i - 1u];
-            it2_detour_dir(i, &sc->s[i], &sc->c[i]);
-        }
+        float r = i == 0u ? behind[IT2_DETOUR_BEHIND_RIGHT]
+                  : i == HAL_BEAMS + 1u ? behind[IT2_DETOUR_BEHIND_LEFT]
+                                        : ranges[i - 1u];
         sc->r[i] = r < range_max ? r : range_max;
         sc->free[i] = sc->r[i] < range_max ? sc->r[i] - keep_m : sc->r[i];
     }
@@ -82,7 +71,13 @@ void it2_detour_cfg_default(struct it2_detour_cfg *cfg)
 
 void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg)
 {
+    const float step = IT2_DETOUR_SPACING_RAD;
     dt->cfg = *cfg;
+    /* kept rather than made each step: a step's rules read them often */
+    for (unsigned i = 0; i < HAL_BEAMS; i++) {
+        float a = (float)i * step - 0.5f * (float)(HAL_BEAMS - 1) * step;
+        it2_sincosf(a, &dt->beam_s[i], &dt->beam_c[i]);
+    }
     it2_detour_reset(dt, 0.0f);
 }
 
@@ -158,7 +153,7 @@ static float it2_detour_reach2(const struct it2_detour_scan *sc, unsigned a, uns
 {
     float best = 3.4e38f, ew = e[0] * wy - e[1] * wx;
     for (unsigned i = a + 1u; i < b; i++) {
-        float c = sc->c[i], s = sc->s[i];
+        float c = IT2_DETOUR_C(sc, i), s = IT2_DETOUR_S(sc, i);
         float uw = c * wy - s * wx;
         float t0 = uw != 0.0f ? ew / uw : 0.0f; /* where the beam crosses the line */
         float t = gx * c + gy * s;
@@ -179,8 +174,8 @@ static int it2_detour_pair(const struct it2_detour_scan *sc, unsigned a, unsigne
                            struct it2_gap *gap)
 {
     const float *r = sc->r;
-    float e[2] = { r[a] * sc->c[a + 1u], r[a] * sc->s[a + 1u] };
-    float wx = r[b] * sc->c[b - 1u] - e[0], wy = r[b] * sc->s[b - 1u] - e[1];
+    float e[2] = { r[a] * IT2_DETOUR_C(sc, a + 1u), r[a] * IT2_DETOUR_S(sc, a + 1u) };
+    float wx = r[b] * IT2_DETOUR_C(sc, b - 1u) - e[0], wy = r[b] * IT2_DETOUR_S(sc, b - 1u) - e[1];
     /* a quarter turn clockwise: away from the robot, which sees a to b
      * counter-clockwise */
     const float n[2] = { wy, -wx };
@@ -219,11 +214,12 @@ static int it2_detour_gap_of(const struct it2_detour_scan *sc, float range_max, 
     return found;
 }
 
-int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
-                   float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap)
+int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                   const float behind[2], float range_max, float keep_m, float gx, float gy,
+                   float reach_m, struct it2_gap *gap)
 {
     struct it2_detour_scan sc;
-    it2_detour_scan(ranges, behind, range_max, keep_m, &sc);
+    it2_detour_scan(dt, ranges, behind, range_max, keep_m, &sc);
     return it2_detour_gap_of(&sc, range_max, keep_m, gx, gy, reach_m, gap);
 }
 
@@ -236,8 +232,7 @@ static float it2_detour_behind(struct it2_detour *dt, unsigned k,
 {
     const unsigned end = k == IT2_DETOUR_BEHIND_RIGHT ? 0u : HAL_BEAMS - 1u;
     const uint8_t bit = (uint8_t)(1u << k);
-    float s, c;
-    it2_detour_dir(end + 1u, &s, &c);
+    const float s = dt->beam_s[end], c = dt->beam_c[end];
     if (ranges[end] < range_max) {
         dt->mark_x[k] = ranges[end] * c;
         dt->mark_y[k] = ranges[end] * s;
@@ -292,7 +287,7 @@ static float it2_detour_clear(const struct it2_detour_scan *sc, float ux, float 
     float t = len_m;
     for (unsigned i = 1u; i <= HAL_BEAMS; i++) {
         if (sc->free[i] < sc->r[i]) { /* the beam hit something */
-            t = it2_detour_clear_of(sc->r[i] * sc->c[i], sc->r[i] * sc->s[i], ux, uy,
+            t = it2_detour_clear_of(sc->r[i] * IT2_DETOUR_C(sc, i), sc->r[i] * IT2_DETOUR_S(sc, i), ux, uy,
                                     keep_m, t);
         }
     }
@@ -361,7 +356,7 @@ static void it2_detour_view(struct it2_detour_view *v, const struct it2_detour *
                             const float behind[2], float bearing, float range_max,
                             float d_goal)
 {
-    it2_detour_scan(ranges, behind, range_max, IT2_DETOUR_KEEP_M, &v->sc);
+    it2_detour_scan(dt, ranges, behind, range_max, IT2_DETOUR_KEEP_M, &v->sc);
     it2_detour_goal(d_goal, bearing, &v->gx, &v->gy);
     v->clear = 0.0f;
     if (bearing >= -0.5f && bearing <= 0.5f && d_goal > 0.0f) {
@@ -407,7 +402,7 @@ static float it2_detour_end_cost(const struct it2_detour_view *v, unsigned ig, i
         }
         i = j;
     }
-    float ox = sc->r[i] * sc->c[i], oy = sc->r[i] * sc->s[i];
+    float ox = sc->r[i] * IT2_DETOUR_C(sc, i), oy = sc->r[i] * IT2_DETOUR_S(sc, i);
     float dx = v->gx - ox, dy = v->gy - oy;
     return sc->r[i] + it2_sqrtf(dx * dx + dy * dy) + extra;
 }
@@ -492,10 +487,10 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
         return 0;
     }
     it2_detour_progress(dt, d_goal);
-    const float behind[2] = {
-        it2_detour_behind(dt, IT2_DETOUR_BEHIND_RIGHT, ranges, range_max),
-        it2_detour_behind(dt, IT2_DETOUR_BEHIND_LEFT, ranges, range_max),
-    };
+    float behind[2]; /* [IT2_DETOUR_BEHIND_*] */
+    for (unsigned k = 0; k < 2u; k++) {
+        behind[k] = it2_detour_behind(dt, k, ranges, range_max);
+    }
     int blocked = it2_detour_blocked(dt, ranges, x[3], d_goal);
     if (dt->side == 0 && !dt->homing && dt->stalled < dt->cfg.stall_steps / 2u &&
         !(d_min < dt->cfg.hit_m)) {

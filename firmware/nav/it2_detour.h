@@ -64,6 +64,9 @@ struct it2_detour {
      * gap steered for (it2_gap). */
     float mark_x[3];
     float mark_y[3];
+    /* Each beam's direction in the robot frame (x forward, y left). */
+    float beam_c[HAL_BEAMS];
+    float beam_s[HAL_BEAMS];
 };
 
 /* The ends of the fan: beam 0 (rightmost) and beam HAL_BEAMS - 1. */
@@ -85,7 +88,7 @@ void it2_detour_init(struct it2_detour *dt, const struct it2_detour_cfg *cfg);
 /* A new episode starts at goal distance d_goal: the policy acts. */
 void it2_detour_reset(struct it2_detour *dt, float d_goal);
 
-/* Of the passable gaps in ranges (the frame's beams, metres from the
+/* Of the passable gaps (dt: the beams' directions) in ranges (the frame's beams, metres from the
  * centre, capped at range_max) and behind (the ranges of an obstacle point
  * just beyond each end of the fan, [IT2_DETOUR_BEHIND_RIGHT] and
  * [IT2_DETOUR_BEHIND_LEFT], each counted as a beam one spacing further
@@ -99,8 +102,9 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal);
  * both edges' ranges. The robot is inside it when nearer the edges'
  * middle than half their distance. Its aim point lies beyond the edges'
  * middle by half their distance. */
-int it2_detour_gap(const float ranges[HAL_BEAMS], const float behind[2], float range_max,
-                   float keep_m, float gx, float gy, float reach_m, struct it2_gap *gap);
+int it2_detour_gap(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
+                   const float behind[2], float range_max, float keep_m, float gx, float gy,
+                   float reach_m, struct it2_gap *gap);
 
 /* One step with the frame's beams (metres from the centre), the network
  * state x (sectors / D, bearing / pi, see it2_state.h), the sensor range

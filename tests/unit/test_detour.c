@@ -360,8 +360,9 @@ static void test_a_gap_wider_than_the_robot_and_its_margins_is_found(void **stat
 {
     float r[HAL_BEAMS];
     struct it2_gap gap;
+    const struct it2_detour dt = detour_on(20u);
     wall_ahead(1.0f, -0.5f, 0.5f, r);
-    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
+    assert_int_equal(it2_detour_gap(&dt, r, NONE_BEHIND, D, keep, 6.0f, 0.0f, 5.9f, &gap), 1);
     assert_true(gap.aim_x > 1.0f);              /* beyond the wall */
     assert_true(fabsf(gap.aim_y) < 0.15f);      /* through the opening's middle */
 }
@@ -370,30 +371,33 @@ static void test_a_gap_narrower_than_the_robot_and_its_margins_is_refused(void *
 {
     float r[HAL_BEAMS];
     struct it2_gap gap;
+    const struct it2_detour dt = detour_on(20u);
     wall_ahead(1.0f, -0.24f, 0.24f, r); /* the dead end's 0.48 m */
-    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(&dt, r, NONE_BEHIND, D, keep, 6.0f, 0.0f, 5.9f, &gap), 0);
 }
 
 static void test_a_concave_corner_is_no_gap(void **state_)
 {
     float ahead[HAL_BEAMS], left[HAL_BEAMS], r[HAL_BEAMS];
     struct it2_gap gap;
+    const struct it2_detour dt = detour_on(20u);
     wall_ahead(0.8f, 10.0f, 10.0f, ahead); /* no opening */
     wall_left(0.8f, 10.0f, 10.0f, left);
     for (int i = 0; i < HAL_BEAMS; i++) {
         r[i] = ahead[i] < left[i] ? ahead[i] : left[i];
     }
-    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
+    assert_int_equal(it2_detour_gap(&dt, r, NONE_BEHIND, D, keep, 6.0f, 3.0f, 6.6f, &gap), 0);
 }
 
 static void test_a_gap_showing_nothing_nearer_the_goal_is_not_taken(void **state_)
 {
     float r[HAL_BEAMS];
     struct it2_gap gap;
+    const struct it2_detour dt = detour_on(20u);
     wall_ahead(1.0f, -0.5f, 0.5f, r);
     /* the goal 6 m behind: nothing seen through the gap is within 5.9 m */
-    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
-    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
+    assert_int_equal(it2_detour_gap(&dt, r, NONE_BEHIND, D, keep, -6.0f, 0.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(&dt, r, NONE_BEHIND, D, keep, -6.0f, 0.0f, 7.5f, &gap), 1);
 }
 
 static void test_following_turns_into_a_passable_gap_towards_the_goal(void **state_)
@@ -489,9 +493,10 @@ static void test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot(void 
     float r[HAL_BEAMS];
     const float behind[2] = { D, 0.7018f }; /* the wall's end at (-0.05, 0.7) */
     struct it2_gap gap;
+    const struct it2_detour dt = detour_on(20u);
     wall_left(0.7f, -0.05f, 0.95f, r); /* abeam of the opening: the left end beam sees through */
-    assert_int_equal(it2_detour_gap(r, NONE_BEHIND, D, keep, 0.45f, 4.0f, 5.9f, &gap), 0);
-    assert_int_equal(it2_detour_gap(r, behind, D, keep, 0.45f, 4.0f, 5.9f, &gap), 1);
+    assert_int_equal(it2_detour_gap(&dt, r, NONE_BEHIND, D, keep, 0.45f, 4.0f, 5.9f, &gap), 0);
+    assert_int_equal(it2_detour_gap(&dt, r, behind, D, keep, 0.45f, 4.0f, 5.9f, &gap), 1);
     assert_true(gap.aim_y > 0.7f); /* beyond the wall */
 }
 
