@@ -37,7 +37,23 @@ MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000
 # selection (its parameter copy is past the RAM budget).
 MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
               -DIT2_WITH_HELP_TEXT=0
-MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR)
+# The generic type reduction (IT2_KM_SPECIALISED, it2_config.h): the
+# host's specialised copies do not fit the flash.
+MCU_DEFS    += -DIT2_KM_SPECIALISED=0
+# The UART messages' C structs and codecs, generated from their one
+# definition (hal/mcu/proto/uart.msg) into each target's gen/uart/:
+# $(call uart_gen_rule,DIR) makes DIR/mcu_uart.{h,c}.
+UART_SCHEMA := hal/mcu/proto/uart.msg
+UART_GEN_DEPS := $(UART_SCHEMA) scripts/uartgen.py tools/it2lab/mcu/uart.py hal/include/hal.h
+define uart_gen_rule
+$(1)/mcu_uart.h $(1)/mcu_uart.c &: $(UART_GEN_DEPS)
+	PYTHONPATH=tools $(or $(PYTHON),python3) scripts/uartgen.py --schema $(UART_SCHEMA) --out $(1)
+endef
+MCU_UART    := $(MCU)/gen/uart
+MCU_UART_H  := $(MCU_UART)/mcu_uart.h
+$(eval $(call uart_gen_rule,$(MCU_UART)))
+
+MCU_INC     := $(FW_INC) -Ihal/mcu -I$(BOARD_DIR) -I$(MCU_UART)
 MCU_CFLAGS  := $(FW_STD) $(BOARD_CPU) $(MCU_DEFS) $(MCU_INC) \
                -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
 MCU_LDFLAGS := $(BOARD_CPU) $(BOARD_LDFLAGS) -T$(BOARD_LD) -nostartfiles --specs=nano.specs \
@@ -47,7 +63,7 @@ MCU_LDLIBS  := -lc -lgcc
 MCU_FW_OBJS   := $(FW_SRCS:%.c=$(MCU)/obj/%.o)
 MCU_FW_LIB    := $(MCU)/libit2fw.a
 MCU_HAL_SRCS  := $(filter-out hal/mcu/main.c,$(sort $(wildcard hal/mcu/*.c)))
-MCU_HAL_OBJS  := $(MCU_HAL_SRCS:%.c=$(MCU)/obj/%.o)
+MCU_HAL_OBJS  := $(MCU_HAL_SRCS:%.c=$(MCU)/obj/%.o) $(MCU)/obj/gen/uart/mcu_uart.o
 # Compiled for size rather than speed: the binding (its pace is the
 # link's), what runs only at boot or on a parameter load or save, and the
 # detour layer, whose rules run on few control steps (the control step's
@@ -78,7 +94,7 @@ MCU_IMAGE_OBJS := $(MCU_MAIN_OBJ) $(MCU_BASE_OBJS) $(MCU_FW_OBJS)
 .PHONY: firmware size mcu-deps
 
 mcu-deps:
-	@tools/deps.sh mcu
+	@scripts/deps.sh mcu
 
 firmware: mcu-deps ## build the Cortex-M4F image build/mcu/it2nav.elf (.bin, .map; BOARD=); fails past a budget
 	@$(MAKE) --no-print-directory $(MCU)/it2nav.bin $(MCU)/budget.ok $(MCU_CHIP_ELF)
@@ -87,7 +103,11 @@ $(MCU)/obj/firmware/%.o: firmware/%.c | mcu-deps
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
-$(MCU)/obj/hal/mcu/%.o: hal/mcu/%.c | mcu-deps
+$(MCU)/obj/hal/mcu/%.o: hal/mcu/%.c | mcu-deps $(MCU_UART_H)
+	@mkdir -p $(@D)
+	$(MCU_CC) $(MCU_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(MCU)/obj/gen/uart/%.o: $(MCU_UART)/%.c | mcu-deps
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
@@ -131,42 +151,63 @@ endif
 .PHONY: flash
 flash: mcu-deps ## program a real board (BOARD=netduinoplus2: OpenOCD and an ST-Link); not run by the tests
 	@$(if $(BOARD_FLASH),,echo "error: BOARD=$(BOARD) has nothing to flash" >&2; exit 1)
-	@tools/deps.sh flash
+	@scripts/deps.sh flash
 	@$(MAKE) --no-print-directory $(MCU_CHIP_ELF)
 	$(call BOARD_FLASH,$(MCU_CHIP_ELF))
 
-# tools/mcu-size finds where the image's indirect calls go (the agent's
+# it2 mcu size finds where the image's indirect calls go (the agent's
 # through struct it2_model, the frame encoder's putc) from the objects'
 # relocations and the DWARF types: no function names to keep up to date.
-MCU_SIZE = tools/mcu-size --elf $(MCU_ELF) --ci-dir $(MCU)/obj --loop mcu_app_run \
+MCU_SIZE = $(abspath $(IT2)) mcu size --elf $(MCU_ELF) --ci-dir $(MCU)/obj --loop mcu_app_run \
 	  --text-max $(MCU_TEXT_MAX) --ram-max $(MCU_RAM_MAX) --stack-max $(MCU_STACK_MAX) \
 	  --whole-stack-max $(MCU_WHOLE_STACK_MAX) $(BOARD_MEM_BUDGETS) \
 	  $(if $(BOARD_IRQ_HANDLERS),--irq "$(BOARD_IRQ_HANDLERS)")
 
-$(MCU)/budget.ok: $(MCU_ELF) tools/mcu-size
+$(MCU)/budget.ok: $(MCU_ELF) tools/it2lab/mcu/size.py $(IT2_STAMP)
 	@$(MCU_SIZE) --quiet
 	@touch $@
 
 # ---- host-side tests of hal/mcu (protocol, parameter slots, lockstep) ----
 
 MCU_HOST       := $(HOST)/mcu
-MCU_HOST_CFLAGS := $(HOST_CFLAGS) -Ihal/mcu -Itests/mcu
+MCU_HOST_UART  := $(HOST)/gen/uart
+MCU_HOST_UART_H := $(MCU_HOST_UART)/mcu_uart.h
+$(eval $(call uart_gen_rule,$(MCU_HOST_UART)))
+MCU_HOST_CFLAGS := $(HOST_CFLAGS) -Ihal/mcu -Itests/mcu -I$(MCU_HOST_UART)
 MCU_HOST_SRCS  := hal/mcu/mcu_proto.c hal/mcu/mcu_params.c hal/mcu/hal_mcu.c \
                   hal/mcu/mcu_app.c tests/mcu/mcu_fake_board.c
-MCU_HOST_OBJS  := $(MCU_HOST_SRCS:%.c=$(MCU_HOST)/obj/%.o)
+MCU_HOST_OBJS  := $(MCU_HOST_SRCS:%.c=$(MCU_HOST)/obj/%.o) $(MCU_HOST)/obj/gen/uart/mcu_uart.o
 
-$(MCU_HOST)/obj/hal/mcu/%.o: hal/mcu/%.c
+$(MCU_HOST)/obj/hal/mcu/%.o: hal/mcu/%.c | $(MCU_HOST_UART_H)
 	@mkdir -p $(@D)
 	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
-$(MCU_HOST)/obj/tests/mcu/%.o: tests/mcu/%.c
+$(MCU_HOST)/obj/gen/uart/%.o: $(MCU_HOST_UART)/%.c
 	@mkdir -p $(@D)
-	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu -MMD -MP -c $< -o $@
+	$(CC) $(MCU_HOST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
+
+$(MCU_HOST)/obj/tests/mcu/%.o: tests/mcu/%.c | $(MCU_HOST_UART_H)
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) -Ihal/mcu -Itests/mcu -I$(MCU_HOST_UART) -MMD -MP -c $< -o $@
 
 $(MCU_HOST)/test_mcu_hal: $(MCU_HOST)/obj/tests/mcu/test_mcu_hal.o $(MCU_HOST_OBJS) $(FW_LIB)
 	$(CC) $^ -o $@ -lcmocka
 
 TESTS_UNIT += $(MCU_HOST)/test_mcu_hal
+
+# The UART schema's two codecs, C (proto_vectors, mk/consts.mk) and Python
+# (tools/it2lab/mcu/uart.py), against each other; the generated checks of
+# the structs; the error codes of tools/it2lab/mcu/errors.py against C.
+UART_RUNNER := $(HOST)/tests/uart-tests
+$(UART_RUNNER): tests/mcu/test_uart.py $(MCU_HOST)/proto_vectors $(UART_GEN_DEPS) \
+    tools/it2lab/mcu/errors.py firmware/it2_err.h
+	@mkdir -p $(@D)
+	@printf '%s\n' '#!/bin/sh' '# generated by mk/mcu.mk' \
+	  'PYTHONPATH=$(abspath tools) exec $(or $(PYTHON),python3) $(abspath tests/mcu/test_uart.py) \' \
+	  '  --vectors $(abspath $(MCU_HOST)/proto_vectors) --cc "$(CC)" "$$@"' > $@
+	@chmod +x $@
+
+TESTS_UNIT += $(UART_RUNNER)
 
 # The netduinoplus2 drivers of what QEMU does not model (flash controller,
 # IWDG, RCC) and its USART ring: the board's own .c files, their register
@@ -211,7 +252,7 @@ $(GOLDEN_DATA): $(MCU_HOST)/golden_gen
 	@mkdir -p $(@D)
 	$(MCU_HOST)/golden_gen $@
 
-$(MCU)/obj/tests/mcu/%.o: tests/mcu/%.c | mcu-deps
+$(MCU)/obj/tests/mcu/%.o: tests/mcu/%.c | mcu-deps $(MCU_UART_H)
 	@mkdir -p $(@D)
 	$(MCU_CC) $(MCU_TEST_CFLAGS) $(FW_WARN) -MMD -MP -c $< -o $@
 
@@ -255,10 +296,12 @@ ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 
 # Resets as the board has them (a power cut in a save, a hang the watchdog
 # resets), one QEMU run across three starts: the flash driver wrapped to
-# cut the power (tests/mcu/reset_test.c). -icount: the watchdog counts
+# cut the power, the UART driver to keep what the watchdog's NMI sends
+# before its reset (tests/mcu/reset_test.c). -icount: the watchdog counts
 # instructions, not the time a loaded host leaves QEMU unscheduled.
 RESET_TEST_OBJS := $(MCU)/obj/tests/mcu/reset_test.o $(MCU)/obj/tests/mcu/mcu_harness.o
-$(eval $(call mcu_test_image,reset_test,$(RESET_TEST_OBJS),-Xlinker --wrap=board_flash_program,-icount shift=0))
+RESET_TEST_WRAP := -Xlinker --wrap=board_flash_program -Xlinker --wrap=board_uart_putc
+$(eval $(call mcu_test_image,reset_test,$(RESET_TEST_OBJS),$(RESET_TEST_WRAP),-icount shift=0))
 
 TESTS_MCU += $(MCU_TESTS)/reset_test
 endif
@@ -274,15 +317,16 @@ $(MCU_TESTS)/check_mcu_link: $(MCU_IMAGES) tests/mcu/check_mcu_link.sh
 	  "$(abspath tests/mcu/check_mcu_link.sh)" "$(abspath $(MCU_IMAGES))" > $@
 	@chmod +x $@
 
-$(MCU_TESTS)/check_mcu_size: $(MCU_ELF) tools/mcu-size
+$(MCU_TESTS)/check_mcu_size: $(MCU_ELF) tools/it2lab/mcu/size.py $(IT2_STAMP)
 	@mkdir -p $(@D)
 	@printf '#!/bin/sh\n# generated by mk/mcu.mk\ncd %s && exec %s\n' "$(CURDIR)" '$(MCU_SIZE)' > $@
 	@chmod +x $@
 
-# The indirect-call resolution of tools/mcu-size on planted images (found
+# The indirect-call resolution of it2 mcu size on planted images (found
 # after a rename, another type not counted, a stale name an error) and on
 # this one (the targets it finds, named, give the same figures).
-$(MCU_TESTS)/check_mcu_size_indirect: $(MCU_ELF) tools/mcu-size tests/mcu/check_mcu_size_indirect.sh
+$(MCU_TESTS)/check_mcu_size_indirect: $(MCU_ELF) tools/it2lab/mcu/size.py $(IT2_STAMP) \
+                                      tests/mcu/check_mcu_size_indirect.sh
 	@mkdir -p $(@D)
 	@printf '#!/bin/sh\n# generated by mk/mcu.mk\ncd %s && exec tests/mcu/check_mcu_size_indirect.sh %s\n' \
 	  "$(CURDIR)" '$(MCU_SIZE)' > $@
@@ -309,7 +353,7 @@ size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructi
 	  > $(MCU)/size-chip.txt && head -9 $(MCU)/size-chip.txt)
 	@timeout $(MCU_QEMU_TIMEOUT) $(MCU_QEMU_TEST) -icount shift=0 \
 	  -kernel $(MCU_TESTS)/bench.elf > $(MCU)/bench.txt
-	@tools/mcu-bench-report --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(MCU)/bench.json \
+	@$(IT2) mcu bench --hz $(BOARD_REPORT_HZ) $(MCU)/bench.txt --json $(MCU)/bench.json \
 	  $(MCU_STEP_BUDGETS)
 
 # The same bench once more with QEMU's execution log: instructions per
@@ -317,14 +361,14 @@ size: mcu-deps ## text/data/bss and stack of the MCU image vs budgets; instructi
 .PHONY: mcu-profile
 mcu-profile: mcu-deps ## instructions per MCU control step by function (QEMU execution log; a few minutes)
 	@$(MAKE) --no-print-directory $(MCU_TESTS)/bench.elf >/dev/null
-	@tools/mcu-profile --elf $(MCU_TESTS)/bench.elf --qemu "$(MCU_QEMU_TEST)"
+	@$(IT2) mcu profile --elf $(MCU_TESTS)/bench.elf --qemu "$(MCU_QEMU_TEST)"
 
 # ---- processor in the loop: the firmware in QEMU against the simulator ----
 
 # MAP, SEED, EPISODES, NOISE as for `make run`, but 3 episodes unless given;
 # ALGO it2fnn-q or stream-q, the networks the image carries.
 # PARAMS_IN=FILE: both runs start from that params.bin (a host run's, or
-# tools/curriculum's), uploaded to the firmware's flash; with EPISODES=0
+# it2 curriculum's), uploaded to the firmware's flash; with EPISODES=0
 # the greedy run of that policy alone.
 # -icount shift=0: the firmware's own step timing (BYE) counts instructions.
 mcu_given = $(filter command line environment,$(origin $(1)))
@@ -335,13 +379,13 @@ PIL_NOISE    := $(if $(call mcu_given,NOISE),$(NOISE),0)
 PIL_ALGO     := $(if $(call mcu_given,ALGO),$(ALGO),it2fnn-q)
 PIL_DIR      ?= $(BUILD)/pil
 PIL_PARAMS   := $(if $(PARAMS_IN),--params-in $(abspath $(PARAMS_IN)))
-MCU_PIL = PYTHONPATH=$(abspath $(LCM_PY_DIR)) $(VENV_PY) tools/pil --python $(abspath $(VENV_PY)) \
+MCU_PIL = $(abspath $(IT2)) pil --python $(abspath $(VENV_PY)) \
 	--elf $(MCU_ELF) --qemu "$(BOARD_QEMU) -icount shift=0" $(if $(BOARD_PIL_LINK),--link $(BOARD_PIL_LINK))
 
 .PHONY: pil
 pil: mcu-deps ## firmware in QEMU vs the simulator (MAP= SEED= EPISODES=3 ALGO= PARAMS_IN=); build/pil/result.json, checked against the host run
-	@$(MAKE) --no-print-directory firmware host lcm-types lcm-net
-	@tools/experiment --map $(PIL_MAP) --algo $(PIL_ALGO) --episodes $(PIL_EPISODES) \
+	@$(MAKE) --no-print-directory firmware host it2 lcm-net
+	@$(IT2) run --map $(PIL_MAP) --algo $(PIL_ALGO) --episodes $(PIL_EPISODES) \
 	  --seed $(PIL_SEED) --noise $(PIL_NOISE) $(PIL_PARAMS) --out $(PIL_DIR)/sil --quiet
 	@$(MCU_PIL) --map $(PIL_MAP) --algo $(PIL_ALGO) --episodes $(PIL_EPISODES) --seed $(PIL_SEED) \
 	  --noise $(PIL_NOISE) $(PIL_PARAMS) --out $(PIL_DIR) --compare $(PIL_DIR)/sil/result.json
@@ -366,7 +410,7 @@ $(MCU_POWER_ELF): $(MCU_MAIN_OBJ) $(MCU)/obj/tests/mcu/power_hook.o $(MCU_BASE_O
 # In `make test-mcu`: short runs on a small room, MCU against host, with
 # line faults, the image that hangs once (no comparison), a host-trained
 # policy deployed (and a damaged one refused), and the power lost in it.
-$(MCU_TESTS)/test_pil: tests/mcu/test_pil.sh $(MCU_ELF) $(MCU_HANG_ELF) $(MCU_POWER_ELF) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) | lcm-net
+$(MCU_TESTS)/test_pil: tests/mcu/test_pil.sh $(MCU_ELF) $(MCU_HANG_ELF) $(MCU_POWER_ELF) $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) $(IT2_STAMP) | lcm-net
 	@mkdir -p $(@D)
 	@printf '#!/bin/sh\n# generated by mk/mcu.mk\ncd %s && IT2_HANG_ELF=%s IT2_POWER_ELF=%s exec tests/mcu/test_pil.sh %s\n' \
 	  "$(CURDIR)" "$(abspath $(MCU_HANG_ELF))" "$(abspath $(MCU_POWER_ELF))" '$(MCU_PIL)' > $@
@@ -376,20 +420,20 @@ ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 TESTS_MCU += $(MCU_TESTS)/test_pil
 endif
 
-# The command tools/pil runs for this BOARD (for a test on another board).
+# The command it2 pil runs for this BOARD (for a test on another board).
 .PHONY: mcu-pil-command
 mcu-pil-command:
 	@echo '$(MCU_PIL)'
 
 # The other boards, each a short PIL run against the host in `make
-# test-mcu` (tests/mcu/test_pil_board.sh), its image and tools/pil
+# test-mcu` (tests/mcu/test_pil_board.sh), its image and it2 pil
 # command from a make of that BOARD.
 ifeq ($(BOARD),$(MCU_DEFAULT_BOARD))
 MCU_OTHER_BOARDS := netduinoplus2
 .PHONY: mcu-force
 mcu-force:
 define mcu_board_pil_test
-$(MCU_TESTS)/test_pil_$(1): tests/mcu/test_pil_board.sh $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) mcu-force | lcm-net
+$(MCU_TESTS)/test_pil_$(1): tests/mcu/test_pil_board.sh $(SIM) $(HOST)/it2nav $(LCM_PY_STAMP) $(IT2_STAMP) mcu-force | lcm-net
 	@mkdir -p $$(@D)
 	@$$(MAKE) --no-print-directory BOARD=$(1) firmware
 	@printf '#!/bin/sh\n# generated by mk/mcu.mk\ncd %s && exec tests/mcu/test_pil_board.sh $(1) %s\n' \

@@ -1,5 +1,5 @@
 /* The MCU binding of hal.h: frames over the board's UART (mcu_proto.h)
- * in lockstep with tools/pil-bridge, parameters in the board's flash
+ * in lockstep with the bridge (it2 mcu bridge), parameters in the board's flash
  * slots (mcu_params.h), time from the board clock.
  *
  * As on the host, a frame repeated by the peer (same seq) is answered
@@ -32,6 +32,13 @@ static int32_t last_seq;                      /* seq of the last frame delivered
 static uint8_t cached_cmd[MCU_COMMAND_BYTES]; /* encoded answer to last_seq */
 static uint8_t cached_valid;
 static uint64_t frame_ticks;                  /* when the last frame was delivered */
+/* The stop command as it goes on the line, encoded once by hal_init:
+ * the same bytes every time, so sending them builds nothing on the
+ * stack and reads nothing that changes. The watchdog's NMI sends them
+ * (hal_motors_stop) from wherever the core is stuck, on what is left of
+ * the stack. */
+static uint8_t stop_line[4u + MCU_COMMAND_BYTES + 4u]; /* head, payload, CRC */
+static uint8_t stop_n;
 
 /* The upload since hal_init: begun (a piece at off 0 came), the blob's
  * size, the bytes taken, the CRC of those before its trailer, the
@@ -48,8 +55,31 @@ static uint64_t ms_to_ticks(uint32_t ms)
     return (uint64_t)ms * (board_clock_hz() / 1000u);
 }
 
+/* mcu_tx_frame's bytes of one COMMAND: exactly sizeof stop_line. */
+static void stop_put(uint8_t byte)
+{
+    stop_line[stop_n++] = byte;
+}
+
+/* A command that answers no frame (seq -1): the bridge forwards it so
+ * viewers and logs see the robot told to stand still. Out of line: its
+ * frame is gone before the first control step. */
+static __attribute__((noinline)) void stop_encode(void)
+{
+    struct hal_command stop;
+    uint8_t buf[MCU_COMMAND_BYTES];
+
+    memset(&stop, 0, sizeof stop);
+    stop.seq = -1;
+    stop.action = -1;
+    mcu_command_encode(&stop, buf);
+    stop_n = 0u;
+    mcu_tx_frame(stop_put, MCU_MSG_COMMAND, buf, sizeof buf);
+}
+
 int hal_init(void)
 {
+    stop_encode();
     board_init();
     mcu_params_init();
     mcu_rx_init(&rx);
@@ -158,17 +188,13 @@ int hal_command_write(const struct hal_command *cmd)
     return IT2_OK;
 }
 
-/* A command that answers no frame (seq -1): the bridge forwards it so
- * viewers and logs see the robot told to stand still. */
-void hal_motors_stop(void)
+/* The stop encoded by hal_init (nothing before it). One copy, for the
+ * images' flash. */
+__attribute__((noinline)) void hal_motors_stop(void)
 {
-    struct hal_command stop;
-    uint8_t buf[MCU_COMMAND_BYTES];
-
-    memset(&stop, 0, sizeof stop);
-    stop.seq = -1;
-    stop.action = -1;
-    send_command(&stop, buf);
+    for (size_t i = 0; i < stop_n; i++) {
+        board_uart_putc(stop_line[i]);
+    }
 }
 
 int hal_params_store(const void *blob, size_t n)
@@ -201,29 +227,21 @@ int hal_params_read(unsigned copy, size_t off, void *piece, size_t n, size_t *to
 
 void hal_log(const char *msg, int32_t value)
 {
-    uint8_t p[MCU_PROTO_MAX_PAYLOAD];
-    size_t n = 4;
+    const struct mcu_log_head head = { value };
+    uint8_t p[MCU_LOG_BYTES + MCU_LOG_TEXT_MAX];
+    size_t n = mcu_log_head_encode(&head, p);
 
-    mcu_put32(p, (uint32_t)value);
-    while (msg[n - 4] != '\0' && n < sizeof p) {
-        p[n] = (uint8_t)msg[n - 4];
-        n++;
+    for (size_t i = 0; msg[i] != '\0' && n < sizeof p; i++) {
+        p[n++] = (uint8_t)msg[i];
     }
     mcu_tx_frame(board_uart_putc, MCU_MSG_LOG, p, n);
 }
 
-/* HELLO, PARAMS_ACK and READY: two words each. */
-static void send_pair(uint8_t type, uint32_t a, uint32_t b)
-{
-    uint8_t p[MCU_PAIR_BYTES];
-    mcu_put32(p, a);
-    mcu_put32(p + 4, b);
-    mcu_tx_frame(board_uart_putc, type, p, sizeof p);
-}
-
 void hal_mcu_ready(int32_t result, int32_t params)
 {
-    send_pair(MCU_MSG_READY, (uint32_t)result, (uint32_t)params);
+    const struct mcu_ready m = { result, params };
+    uint8_t p[MCU_READY_BYTES];
+    mcu_tx_frame(board_uart_putc, MCU_MSG_READY, p, mcu_ready_encode(&m, p));
 }
 
 /* A piece at the offset expected: its bytes before the trailer go into
@@ -270,7 +288,9 @@ static void take_params(void)
     if (up.begun && up.err == IT2_OK && pc.off == up.off && pc.total == up.total) {
         up.err = upload_piece(&pc);
     }
-    send_pair(MCU_MSG_PARAMS_ACK, (uint32_t)up.err, up.off);
+    const struct mcu_params_ack ack = { up.err, up.off };
+    uint8_t p[MCU_PARAMS_ACK_BYTES];
+    mcu_tx_frame(board_uart_putc, MCU_MSG_PARAMS_ACK, p, mcu_params_ack_encode(&ack, p));
 }
 
 /* The CONFIG in rx, checked: IT2_OK, IT2_E_INVAL (a field out of its
@@ -289,10 +309,12 @@ int hal_mcu_config_read(struct mcu_config *cfg, uint32_t timeout_ms)
     uint64_t end = timeout_ms ? board_clock_ticks() + ms_to_ticks(timeout_ms)
                               : UINT64_MAX;
     for (;;) {
+        static const struct mcu_hello hello = { MCU_PROTO_VERSION, MCU_PROTO_RX_MAX };
         uint64_t next = board_clock_ticks() + ms_to_ticks(HELLO_PERIOD_MS);
+        uint8_t p[MCU_HELLO_BYTES];
         int r;
 
-        send_pair(MCU_MSG_HELLO, MCU_PROTO_VERSION, MCU_PROTO_RX_MAX);
+        mcu_tx_frame(board_uart_putc, MCU_MSG_HELLO, p, mcu_hello_encode(&hello, p));
         while ((r = rx_wait(next < end ? next : end)) != IT2_E_TIMEOUT) {
             if (r == 1 && rx.type == MCU_MSG_CONFIG) {
                 r = take_config(cfg);
@@ -323,18 +345,8 @@ void hal_mcu_stats(struct mcu_bye *bye)
     bye->clock_hz = board_clock_hz();
 }
 
-void hal_mcu_bye(int32_t result, const struct mcu_bye *bye)
+void hal_mcu_bye(const struct mcu_bye *bye)
 {
-    const uint32_t w[MCU_BYE_WORDS] = {
-        bye->frames, bye->repeats, bye->stale, bye->corrupt, bye->ignored,
-        bye->stack_bytes, bye->updates, bye->refused, bye->step_ticks_max,
-        bye->clock_hz, (uint32_t)bye->params,
-    };
-    uint8_t p[4 + 4 * MCU_BYE_WORDS];
-
-    mcu_put32(p, (uint32_t)result);
-    for (size_t i = 0; i < MCU_BYE_WORDS; i++) {
-        mcu_put32(p + 4 + 4 * i, w[i]);
-    }
-    mcu_tx_frame(board_uart_putc, MCU_MSG_BYE, p, sizeof p);
+    uint8_t p[MCU_BYE_BYTES];
+    mcu_tx_frame(board_uart_putc, MCU_MSG_BYE, p, mcu_bye_encode(bye, p));
 }

@@ -1,12 +1,13 @@
 """SIL cases of the controller (`it2nav run`): a scripted simulator sends
 frames over LCM and checks the answers, the safe stops and the error lines.
-And a short training run of the real pair through tools/experiment."""
+And a short training run of the real pair through it2 run."""
 import hashlib
 import json
 import math
 import os
 import re
 import subprocess
+import sys
 import tempfile
 import time
 
@@ -16,8 +17,8 @@ from it2nav import motor_command_t, sensor_frame_t
 from runner import case, port
 from silkit import ROOT, lcm_url, lcmwire
 
-IT2NAV = os.environ.get("IT2NAV", os.path.join(ROOT, "build", "host", "it2nav"))
-EXPERIMENT = os.path.join(ROOT, "tools", "experiment")
+IT2NAV = os.environ.get("IT2NAV_BIN", os.path.join(ROOT, "build", "host", "it2nav"))
+EXPERIMENT = [sys.executable, "-m", "it2lab", "run"]   # `it2 run`
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -25,7 +26,7 @@ class ScriptedSim:
     """Plays the simulator's side of the lockstep against a real controller:
     its own run id, the pairing (the first frame calls for a controller and
     the first claim wins), the run's key (a 0600 file handed to it2nav run
-    --key-file, as tools/experiment does; key=False: --insecure), the tag
+    --key-file, as it2 run does; key=False: --insecure), the tag
     and the CRC, as it2sim does."""
 
     def __init__(self, args=(), key=True):
@@ -256,7 +257,7 @@ def test_saved_parameters_reload_and_a_corrupt_file_is_refused():
 
 def experiment(out, seed=4, algo="it2fnn-q", noise="0.05", extra=()):
     """A 3-episode run; a --map in extra replaces the default map."""
-    return subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+    return subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                            "--algo", algo, "--episodes", "3", "--seed", str(seed),
                            "--noise", noise, "--out", out, "--quiet", *extra],
                           capture_output=True, text=True, timeout=120)
@@ -287,6 +288,19 @@ def test_short_training_run_writes_a_valid_result():
 
 
 @case
+def test_a_clean_run_prints_no_counters_line_unless_verbose():
+    with tempfile.TemporaryDirectory() as tmp:
+        for transport in ("lcm", "inproc"):
+            # noise 0: noisy ranges past the sensor's reach are clamped, and counted
+            quiet = experiment(tmp, noise="0", extra=("--transport", transport))
+            loud = experiment(tmp, noise="0", extra=("--transport", transport, "--verbose"))
+            assert quiet.returncode == 0 and loud.returncode == 0, (quiet.stderr, loud.stderr)
+            assert "counters:" not in quiet.stderr, (transport, quiet.stderr)
+            lines = [l for l in loud.stderr.splitlines() if l.startswith("it2nav: counters:")]
+            assert len(lines) == 1 and " frames=" in lines[0], (transport, loud.stderr)
+
+
+@case
 def test_result_records_the_resolved_settings_map_hash_and_version():
     with tempfile.TemporaryDirectory() as tmp:
         p = experiment(tmp, extra=("--k-obs", "0.05", "--range-origin", "surface"))
@@ -308,7 +322,7 @@ def test_result_records_the_resolved_settings_map_hash_and_version():
 @case
 def test_config_id_names_the_settings_not_the_seed():
     def dry(*args):
-        p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
+        p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", "default.json"),
                             "--algo", "it2fnn-q", "--episodes", "3", "--out", "/nonexistent",
                             "--dry-run", *args], capture_output=True, text=True, timeout=30)
         assert p.returncode == 0, p.stderr
@@ -335,6 +349,19 @@ def test_a_bad_option_or_map_stops_before_anything_starts():
 
 
 @case
+def test_params_of_another_algorithm_stop_the_run_before_it_starts_naming_both_kinds():
+    with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+        assert experiment(a, 5, noise="0", extra=("--transport", "inproc")).returncode == 0
+        out = os.path.join(b, "out")
+        p = experiment(out, 5, algo="fnn-q", extra=(
+            "--episodes", "0", "--params-in", os.path.join(a, "params.bin")))
+        assert p.returncode == 2, (p.returncode, p.stderr)
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and "holds it2fnn-q" in lines[0] and "needs fnn-q" in lines[0], lines
+        assert not os.path.exists(out)
+
+
+@case
 def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
     with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
         assert experiment(a, 5, noise="0").returncode == 0
@@ -344,6 +371,8 @@ def test_episodes_0_with_params_in_is_the_greedy_run_of_those_parameters():
         assert p.returncode == 0, p.stderr
         r = json.load(open(os.path.join(b, "result.json")))
         assert r["episodes"] == [] and r["eval"] == trained["eval"]
+        ctl = r["config"]["controller"]
+        assert (ctl["learn"], ctl["explore"]) == (0, 0), "a greedy-only run says it did not learn"
         with open(params, "rb") as f:
             assert r["params_sha256"] == hashlib.sha256(f.read()).hexdigest()
         assert r["config_id"] != trained["config_id"]
@@ -398,7 +427,7 @@ def test_same_seed_same_result_bytes_for_every_algorithm():
 
 
 def run_on(transport, out, map_name, algo, episodes, seed, *extra):
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
+    p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
                         "--algo", algo, "--episodes", str(episodes), "--seed", str(seed),
                         "--out", out, "--quiet", "--transport", transport, *extra],
                        capture_output=True, text=True, timeout=120)
@@ -449,7 +478,7 @@ def test_both_transports_give_the_same_run_with_the_detour_and_saved_parameters(
 def detour_map_run(out, map_name, seed, timeout, *extra):
     """10 training episodes of IT2FNN-Q on maps/<map_name>.json, then the
     greedy run."""
-    p = subprocess.run([EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
+    p = subprocess.run([*EXPERIMENT, "--map", os.path.join(ROOT, "maps", map_name + ".json"),
                         "--algo", "it2fnn-q", "--episodes", "10", "--seed", str(seed),
                         "--out", out, "--quiet", *extra],
                        capture_output=True, text=True, timeout=timeout)
