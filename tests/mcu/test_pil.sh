@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Processor in the loop, as a test (seven tests for scripts/run-tests): the
+# Processor in the loop, as a test (eight tests for scripts/run-tests): the
 # firmware in QEMU and the host controller, each against the simulator on
 # tests/mcu/maps/pil-room.json (seed 3, 3 training episodes and the greedy
 # one: 683 steps, a collision, then goals), give the same episodes and
@@ -28,7 +28,11 @@
 # step (it learns nothing, so the same parameters give the same commands;
 # only the reward of the first step after the restart differs). And the
 # image's other network, StreamQ (--algo stream-q): its run equals the
-# host's as IT2FNN-Q's does.
+# host's as IT2FNN-Q's does. And a map that needs a detour, at the
+# defaults: a policy trained on the host on maps/u-trap.json (10
+# episodes, seed 1) driven greedy by the MCU leaves the U and reaches the
+# goal, step for step as the host does; the detour layer (on by default)
+# decides there, on the MCU as on the host.
 #   IT2_HANG_ELF=ELF test_pil.sh PIL-COMMAND...   (it2 pil with its --python --elf --qemu)
 set -u
 it2=build/venv/bin/it2     # `make it2`; the tests run from the checkout
@@ -141,6 +145,25 @@ sys.exit(0 if b["restarts"] == 1 and b["uploads"] == 2 and m["result"] == 0 and 
 PY
 }
 
+u_trap_greedy_run() { # the defaults on a trap map: out of the U on the MCU as on the host
+  local trap=maps/u-trap.json
+  "$it2" run --map "$trap" --algo it2fnn-q --episodes 10 --seed 1 --out "$out/trap-sil" --quiet ||
+    return 1
+  "$it2" run --map "$trap" --algo it2fnn-q --episodes 0 --seed 1 --params-in "$out/trap-sil/params.bin" \
+    --out "$out/trap-sil0" --quiet || return 1
+  env "$@" --map "$trap" --episodes 0 --seed 1 --params-in "$out/trap-sil/params.bin" \
+    --out "$out/trap-pil" --quiet --compare "$out/trap-sil0/result.json" || return 1
+  python3 - "$out/trap-pil/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+ev = r["eval"]
+left_band = any(y > 7.2 or y < 2.8 for _, y in ev["path"])  # the arms lie at y 3.0 and 7.0
+print(f"  MCU greedy: {ev['outcome']} in {ev['steps']} steps, path {ev['path_length_m']} m; "
+      f"detour.stall_steps {r['config']['controller']['detour.stall_steps']}; left the U's band: {left_band}")
+sys.exit(0 if ev["outcome"] == "goal" and left_band else 1)
+PY
+}
+
 stream_q_run() { # the same room, StreamQ on both
   "$it2" run --map "$map" --algo stream-q --episodes 3 --seed 3 --out "$out/sq-sil" --quiet ||
     return 1
@@ -148,7 +171,7 @@ stream_q_run() { # the same room, StreamQ on both
     --compare "$out/sq-sil/result.json"
 }
 
-echo "[==========] Running 7 test(s)."
+echo "[==========] Running 8 test(s)."
 if ! "$it2" run --map "$map" --algo it2fnn-q --episodes 3 --seed 3 --out "$out/sil" --quiet ||
    ! "$it2" run --map "$map" --algo it2fnn-q --episodes 0 --seed 3 \
        --params-in "$out/sil/params.bin" --out "$out/sil0" --quiet; then
@@ -166,6 +189,7 @@ check mcu_runs_a_host_trained_policy_as_the_host_does deployed_run "$@"
 check mcu_refuses_a_damaged_params_file_on_one_line damaged_params_refused "$@"
 check mcu_power_lost_in_a_deployed_run_is_configured_again_and_equals_host power_lost_in_a_deployed_run "$@"
 check mcu_stream_q_run_equals_host_run stream_q_run "$@"
+check mcu_greedy_run_at_the_defaults_leaves_the_u_trap_as_the_host_does u_trap_greedy_run "$@"
 echo "[==========] $run test(s) run."
 echo "[  PASSED  ] $((run - failed)) test(s)."
 if [ "$failed" -gt 0 ]; then
