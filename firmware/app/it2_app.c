@@ -133,8 +133,11 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
     }
     unsigned a = 0;
     int err = IT2_OK;
-    if (it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m, f->goal_dist_m,
-                        d_min, &a)) {
+    /* The detour layer drives greedy runs only: training episodes are the
+     * policy's alone, so where no greedy run needs a detour the learned
+     * policy, and its greedy path, are those without the layer. */
+    if (f->eval && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m,
+                                   f->goal_dist_m, d_min, &a)) {
         /* Following a boundary is not the policy's doing: no transition of
          * it, nor the switch back, is learned from. */
         it2_agent_reset(&app->agent);

@@ -59,7 +59,7 @@ const struct it2_option it2_options[] = {
       IT2_OPT_HELP("approach term per beta dt metres (the default)"),
       IT2_OPT_AT(app.reward.per_metre), IT2_OPT_SET, 0, 0.0f, 1.0f },
     { "detour-stall", "detour.stall_steps",
-      IT2_OPT_HELP("follow a boundary after N steps without progress; 0: off (50)"),
+      IT2_OPT_HELP("follow a boundary after N steps without progress; 0: off (100)"),
       IT2_OPT_AT(app.detour.stall_steps), IT2_OPT_U16, 0, 0.0f, 65535.0f },
     { "detour-progress", "detour.progress_m",
       IT2_OPT_HELP("metres a new best goal distance must gain to count as progress (0.1)"),

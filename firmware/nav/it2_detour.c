@@ -443,7 +443,11 @@ static void it2_detour_mode(struct it2_detour *dt, const struct it2_detour_view 
     const float reach = 2.0f * dt->cfg.follow_m, p = dt->cfg.progress_m;
     if (dt->side == 0) {
         int stall = dt->stalled >= dt->cfg.stall_steps && !it2_detour_free(v, d_goal, range_max);
-        int hit = d_min < dt->cfg.hit_m && !it2_detour_free(v, d_goal, reach);
+        /* a near hit counts only once the policy has stalled for half a
+         * stall: going round an obstacle on an open map it passes near
+         * boundaries while it still gains on the goal */
+        int hit = d_min < dt->cfg.hit_m && dt->stalled >= dt->cfg.stall_steps / 2u &&
+                  !it2_detour_free(v, d_goal, reach);
         if (stall || hit) {
             dt->side = it2_detour_side(v, x, range_max);
             dt->d_hit = d_goal;
@@ -492,8 +496,7 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
         behind[k] = it2_detour_behind(dt, k, ranges, range_max);
     }
     int blocked = it2_detour_blocked(dt, ranges, x[3], d_goal);
-    if (dt->side == 0 && !dt->homing && dt->stalled < dt->cfg.stall_steps / 2u &&
-        !(d_min < dt->cfg.hit_m)) {
+    if (dt->side == 0 && !dt->homing && dt->stalled < dt->cfg.stall_steps / 2u) {
         return 0; /* the policy acts, and no rule needs the frame read further */
     }
     struct it2_detour_view v;

@@ -502,7 +502,7 @@ def test_with_the_detour_layer_off_the_u_trap_holds_the_greedy_robot():
 def test_at_the_defaults_the_greedy_robot_leaves_the_u_trap():
     with tempfile.TemporaryDirectory() as tmp:
         r = u_trap_run(tmp)
-        assert r["config"]["controller"]["detour.stall_steps"] == 50, r["config"]
+        assert r["config"]["controller"]["detour.stall_steps"] == 100, r["config"]
         ev = r["eval"]
         assert ev["outcome"] == "goal", ev["outcome"]
         # out of the U and round an arm: the path leaves the band between

@@ -406,7 +406,9 @@ static void test_nothing_stored_loads_as_no_data(void **state)
     assert_int_equal(it2_app_load(&app, buf, sizeof buf), IT2_E_NODATA);
 }
 
-static void test_following_a_boundary_drives_by_its_rule_and_learns_nothing(void **state)
+/* Six frames of no progress, a boundary right and ahead across the
+ * goal's way, the layer's stall at 3 steps; the actions driven. */
+static void stalled_at_a_boundary(int eval, int32_t actions[6])
 {
     struct it2_app_cfg cfg = app.cfg;
     struct it2_agent agent = app.agent;
@@ -416,17 +418,36 @@ static void test_following_a_boundary_drives_by_its_rule_and_learns_nothing(void
     struct hal_command c;
     for (int s = 0; s < 6; s++) {
         struct hal_frame f = frame(s, 0, s);
+        f.eval = (uint8_t)eval;
         f.goal_dist_m = 8.0f;         /* no progress */
         for (int i = 0; i < 10; i++) {
-            f.ranges_m[i] = 1.0f;     /* a boundary right and ahead, across the goal's way */
+            f.ranges_m[i] = 1.0f;
         }
         assert_int_equal(it2_app_step(&app, &f, &c), IT2_OK);
-        /* the stub's policy goes straight; from the third step the layer
-         * goes round the boundary's open end on the left, keeps it on the
-         * right and turns 15 deg towards it (too far) */
-        assert_int_equal(c.action, s < 2 ? 2 : 3);
+        actions[s] = c.action;
     }
-    assert_int_equal(model_store.n_updates, 1);
+}
+
+static void test_in_a_greedy_run_following_a_boundary_drives_by_its_rule(void **state)
+{
+    int32_t a[6];
+    stalled_at_a_boundary(1, a);
+    /* the stub's policy goes straight; from the third step the layer goes
+     * round the boundary's open end on the left, keeps it on the right and
+     * turns 15 deg towards it (too far) */
+    for (int s = 0; s < 6; s++) {
+        assert_int_equal(a[s], s < 2 ? 2 : 3);
+    }
+}
+
+static void test_in_training_the_policy_drives_and_learns_where_the_layer_would_follow(void **state)
+{
+    int32_t a[6];
+    stalled_at_a_boundary(0, a);
+    for (int s = 0; s < 6; s++) {
+        assert_int_equal(a[s], 2);
+    }
+    assert_int_equal(model_store.n_updates, 5); /* every transition after the first frame */
 }
 
 #define T(f) cmocka_unit_test_setup(f, setup)
@@ -460,7 +481,8 @@ int main(void)
         T(test_a_load_tells_the_model_its_parameters_were_written),
         T(test_corrupt_stored_parameters_are_refused_and_kept),
         T(test_nothing_stored_loads_as_no_data),
-        T(test_following_a_boundary_drives_by_its_rule_and_learns_nothing),
+        T(test_in_a_greedy_run_following_a_boundary_drives_by_its_rule),
+        T(test_in_training_the_policy_drives_and_learns_where_the_layer_would_follow),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

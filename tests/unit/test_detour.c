@@ -80,11 +80,11 @@ static struct it2_detour following_left(float x[IT2_N_IN])
     return dt;
 }
 
-static void test_on_by_default_after_fifty_steps(void **state_)
+static void test_on_by_default_after_a_hundred_steps(void **state_)
 {
     struct it2_detour_cfg cfg;
     it2_detour_cfg_default(&cfg);
-    assert_int_equal(cfg.stall_steps, 50);
+    assert_int_equal(cfg.stall_steps, 100);
 }
 
 static void test_off_at_zero_stall_steps_never_takes_over(void **state_)
@@ -170,13 +170,26 @@ static void test_with_no_end_in_sight_the_robot_turns_the_way_the_goal_lies(void
     assert_int_equal(dt.side, 1);
 }
 
-static void test_coming_within_hit_range_follows_at_once(void **state_)
+static void test_within_hit_range_follows_after_half_a_stall(void **state_)
 {
     struct it2_detour dt = detour_on(50u);
     float x[IT2_N_IN];
     state(2.0f, 0.29f, 5.0f, 0.0f, x);
-    assert_int_equal(steps_to_follow(&dt, x, 100), 1);
+    assert_int_equal(steps_to_follow(&dt, x, 100), 25);
     assert_int_equal(dt.side, 1);
+}
+
+static void test_within_hit_range_while_gaining_on_the_goal_is_left_to_the_policy(void **state_)
+{
+    struct it2_detour dt = detour_on(50u);
+    float x[IT2_N_IN], ranges[HAL_BEAMS];
+    unsigned a;
+    state(2.0f, 0.29f, 5.0f, 0.0f, x);
+    sector_beams(x, ranges);
+    it2_detour_reset(&dt, 20.0f);
+    for (int n = 1; n < 100; n++) { /* 0.11 m closer each step */
+        assert_int_equal(it2_detour_step(&dt, ranges, x, D, 20.0f - 0.11f * (float)n, 0.29f, &a), 0);
+    }
 }
 
 static void test_a_stall_with_the_goal_free_is_left_to_the_policy(void **state_)
@@ -581,7 +594,7 @@ static void test_a_beam_grazing_an_edge_is_no_way_for_the_robot(void **state_)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_on_by_default_after_fifty_steps),
+        cmocka_unit_test(test_on_by_default_after_a_hundred_steps),
         cmocka_unit_test(test_off_at_zero_stall_steps_never_takes_over),
         cmocka_unit_test(test_follows_after_stall_steps_without_progress),
         cmocka_unit_test(test_progress_towards_the_goal_postpones_following),
@@ -589,7 +602,8 @@ int main(void)
         cmocka_unit_test(test_with_the_goal_outside_the_fan_the_nearer_side_is_the_boundary_followed),
         cmocka_unit_test(test_the_follow_goes_round_the_end_of_the_obstacle_the_fan_shows),
         cmocka_unit_test(test_with_no_end_in_sight_the_robot_turns_the_way_the_goal_lies),
-        cmocka_unit_test(test_coming_within_hit_range_follows_at_once),
+        cmocka_unit_test(test_within_hit_range_follows_after_half_a_stall),
+        cmocka_unit_test(test_within_hit_range_while_gaining_on_the_goal_is_left_to_the_policy),
         cmocka_unit_test(test_a_stall_with_the_goal_free_is_left_to_the_policy),
         cmocka_unit_test(test_just_outside_hit_range_waits_for_the_stall),
         cmocka_unit_test(test_following_goes_on_while_the_goal_is_blocked_close_ahead),
