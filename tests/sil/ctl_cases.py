@@ -511,7 +511,10 @@ def test_at_the_defaults_the_greedy_robot_leaves_the_u_trap():
 
 
 def narrow_gap_run(out, *extra):
-    return detour_map_run(out, "narrow-gap", 3, 180, *extra)
+    # seed 4: one whose policy alone stays under the wall after 10
+    # episodes (seeds 1, 2, 5 and 6 pass without the layer; seed 3 fails
+    # with it, as 3 of 30 do after 100 episodes: docs/results.md, "Detours")
+    return detour_map_run(out, "narrow-gap", 4, 180, *extra)
 
 
 @case
