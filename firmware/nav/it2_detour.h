@@ -1,6 +1,6 @@
 /* Boundary following for maps that need a detour away from the goal (a
- * U-shaped trap, a wall with one gap): on by default (docs/results.md,
- * "Detours"); it takes over only while the robot's disc cannot go straight
+ * U-shaped trap, a wall with one gap): on by default in greedy runs
+ * (it2_app.c; docs/results.md, "Detours"); it takes over only while the robot's disc cannot go straight
  * at the goal, so on an open map the policy drives alone.
  *
  * The learned policy is reactive: it heads for the goal and avoids what
