@@ -10,7 +10,7 @@ has never seen: held-out generated maps (it2 mapgen seeds below
                  [controller and simulator options]
   it2 zeroshot paths DIR --out PNG [--max N]
 
-Every other option (e.g. --detour-stall 50) is it2 run's and goes
+Every other option (e.g. --detour-stall 0) is it2 run's and goes
 to every training run (through it2 curriculum) and every evaluation;
 --eval-arg ARG (repeatable) goes to the evaluations only. Layout of DIR:
 
