@@ -168,10 +168,11 @@
 /* Boundary following for detours (firmware/nav/it2_detour.h; ours, on by
  * default in greedy runs: it takes over only while the robot's disc cannot
  * go straight at the goal and the policy has stalled, so an open map's
- * policy is left alone; 100 steps, not 50: at 50 it took over on open maps
- * too, docs/results.md, "Detours"): steps without progress before following
- * (0: off), the progress that counts, the range kept from the boundary and
- * the range that counts as hitting it (both from the robot's centre). */
+ * policy is left alone; 100 steps: a policy rounding an obstacle on an open
+ * map gains on the goal well within them): steps without progress before
+ * following (0: off), the progress that counts, the range kept from the
+ * boundary and the range that counts as hitting it (both from the robot's
+ * centre). */
 #ifndef IT2_DETOUR_STALL_STEPS
 #define IT2_DETOUR_STALL_STEPS 100u
 #endif
