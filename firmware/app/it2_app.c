@@ -135,8 +135,9 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
     int err = IT2_OK;
     /* The detour layer drives greedy runs only: training episodes are the
      * policy's alone, so where no greedy run needs a detour the learned
-     * policy, and its greedy path, are those without the layer. */
-    if (f->eval && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m,
+     * policy, and its greedy path, are those without the layer. Random
+     * evaluations are the learning-speed floor: random actions alone. */
+    if (f->eval && !app->cfg.eval_random && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m,
                                    f->goal_dist_m, d_min, &a)) {
         /* Following a boundary is not the policy's doing: no transition of
          * it, nor the switch back, is learned from. */

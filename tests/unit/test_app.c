@@ -407,13 +407,14 @@ static void test_nothing_stored_loads_as_no_data(void **state)
 }
 
 /* Six frames of no progress, a boundary right and ahead across the
- * goal's way, the layer's stall at 3 steps; the actions driven. */
-static void stalled_at_a_boundary(int eval, int32_t actions[6])
+ * goal's way, the layer's stall at stall steps (0: off); the actions
+ * driven. */
+static void stalled_at_a_boundary_after(uint16_t stall, int eval, int32_t actions[6])
 {
     struct it2_app_cfg cfg = app.cfg;
     struct it2_agent agent = app.agent;
     cfg.explore = 0;
-    cfg.detour.stall_steps = 3;
+    cfg.detour.stall_steps = stall;
     it2_app_init(&app, &agent, &cfg);
     struct hal_command c;
     for (int s = 0; s < 6; s++) {
@@ -428,6 +429,11 @@ static void stalled_at_a_boundary(int eval, int32_t actions[6])
     }
 }
 
+static void stalled_at_a_boundary(int eval, int32_t actions[6])
+{
+    stalled_at_a_boundary_after(3u, eval, actions);
+}
+
 static void test_in_a_greedy_run_following_a_boundary_drives_by_its_rule(void **state)
 {
     int32_t a[6];
@@ -437,6 +443,17 @@ static void test_in_a_greedy_run_following_a_boundary_drives_by_its_rule(void **
      * turns 15 deg towards it (too far) */
     for (int s = 0; s < 6; s++) {
         assert_int_equal(a[s], s < 2 ? 2 : 3);
+    }
+}
+
+static void test_a_random_evaluation_acts_as_with_the_layer_off(void **state)
+{
+    int32_t on[6], off[6];
+    app.cfg.eval_random = 1;
+    stalled_at_a_boundary_after(3u, 1, on);
+    stalled_at_a_boundary_after(0u, 1, off);
+    for (int s = 0; s < 6; s++) {
+        assert_int_equal(on[s], off[s]);
     }
 }
 
@@ -483,6 +500,7 @@ int main(void)
         T(test_nothing_stored_loads_as_no_data),
         T(test_in_a_greedy_run_following_a_boundary_drives_by_its_rule),
         T(test_in_training_the_policy_drives_and_learns_where_the_layer_would_follow),
+        T(test_a_random_evaluation_acts_as_with_the_layer_off),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
