@@ -137,8 +137,9 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
      * policy's alone, so where no greedy run needs a detour the learned
      * policy, and its greedy path, are those without the layer. Random
      * evaluations are the learning-speed floor: random actions alone. */
-    if (f->eval && !app->cfg.eval_random && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m,
-                                   f->goal_dist_m, d_min, &a)) {
+    int greedy = f->eval && !app->cfg.eval_random;
+    if (greedy && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m, f->goal_dist_m,
+                                  d_min, &a)) {
         /* Following a boundary is not the policy's doing: no transition of
          * it, nor the switch back, is learned from. */
         it2_agent_reset(&app->agent);
