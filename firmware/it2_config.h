@@ -205,11 +205,12 @@
 #define IT2_WITH_SELECT 1
 #endif
 
-/* The options' one-line usage texts (app/it2_options.c) are for a command
- * line. The MCU image, which has none, sets this to 0 and keeps empty
- * strings instead (about 1.4 KiB of flash). */
-#ifndef IT2_WITH_HELP_TEXT
-#define IT2_WITH_HELP_TEXT 1
+/* The options' names, config keys and one-line usage texts
+ * (app/it2_options.c) are for a command line and a result's config. The
+ * MCU image, which has neither and reads its options by wire position,
+ * sets this to 0 and keeps empty strings instead (about 2 KiB of flash). */
+#ifndef IT2_WITH_OPTION_TEXT
+#define IT2_WITH_OPTION_TEXT 1
 #endif
 
 #if IT2_RULES > KM_MAX_RULES

@@ -36,7 +36,7 @@ MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000
 # IT2FNN-Q alone; 81 rules, so the KM index is one byte; no policy
 # selection (its parameter copy is past the RAM budget).
 MCU_DEFS    := -DIT2_WITH_BASELINES=0 -DKM_MAX_RULES=128 -DIT2_WITH_SELECT=0 \
-              -DIT2_WITH_HELP_TEXT=0
+              -DIT2_WITH_OPTION_TEXT=0
 # The generic type reduction (IT2_KM_SPECIALISED, it2_config.h): the
 # host's specialised copies do not fit the flash.
 MCU_DEFS    += -DIT2_KM_SPECIALISED=0
