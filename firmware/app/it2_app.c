@@ -18,6 +18,7 @@ void it2_app_cfg_default(struct it2_app_cfg *cfg)
     it2_shield_cfg_default(&cfg->shield);
     cfg->select_best = 0;
     cfg->eval_random = 0;
+    cfg->detour_train = 0;
 }
 
 /* The random evaluations' stream before it2_app_setup reseeds it. */
@@ -133,16 +134,25 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
     }
     unsigned a = 0;
     int err = IT2_OK;
-    /* The detour layer drives greedy runs only: training episodes are the
-     * policy's alone, so where no greedy run needs a detour the learned
-     * policy, and its greedy path, are those without the layer. Random
-     * evaluations are the learning-speed floor: random actions alone. */
+    /* The detour layer drives greedy runs, and training episodes only with
+     * cfg.detour_train: by default training is the policy's alone, so where
+     * no greedy run needs a detour the learned policy, and its greedy path,
+     * are those without the layer. Random evaluations are the
+     * learning-speed floor: random actions alone. */
     int greedy = f->eval && !app->cfg.eval_random;
-    if (greedy && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m, f->goal_dist_m,
-                                  d_min, &a)) {
-        /* Following a boundary is not the policy's doing: no transition of
-         * it, nor the switch back, is learned from. */
-        it2_agent_reset(&app->agent);
+    int layer = greedy || (!f->eval && app->cfg.detour_train);
+    if (layer && it2_detour_step(&app->detour, f->ranges_m, x, f->range_max_m, f->goal_dist_m,
+                                 d_min, &a)) {
+        if (greedy) {
+            it2_agent_reset(&app->agent); /* a greedy run learns nothing */
+        } else {
+            /* The detour's move is the transition's action: Q-learning's
+             * target takes the best next action, so it learns off-policy. */
+            unsigned detour = a;
+            err = it2_agent_step(&app->agent, x, reward, learn, 0, &a);
+            it2_agent_override(&app->agent, detour);
+            a = detour;
+        }
     } else {
         int explore = app->cfg.explore && !f->eval;
         err = it2_agent_step(&app->agent, x, reward, learn, explore, &a);

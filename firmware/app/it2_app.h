@@ -26,6 +26,9 @@ struct it2_app_cfg {
     uint8_t eval_random;         /* 1: evaluations act uniformly at random
                                     (through the shield): the floor of the
                                     learning-speed measure */
+    uint8_t detour_train;        /* 1: the detour layer drives training
+                                    episodes too, and the agent learns
+                                    from its moves (off-policy) */
 };
 
 /* Learn and explore on, a 5 s peer timeout, the spec's reward, no policy

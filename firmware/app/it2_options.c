@@ -86,6 +86,9 @@ const struct it2_option it2_options[] = {
       
           "evaluations act uniformly at random through the shield: the learning-speed floor"),
       IT2_OPT_AT(app.eval_random), IT2_OPT_SET, 1, 0.0f, 1.0f },
+    { IT2_OPT_TEXT("detour-train", "detour_train",
+      "the detour layer drives training episodes too; the agent learns from its moves (off)"),
+      IT2_OPT_AT(app.detour_train), IT2_OPT_SET, 1, 0.0f, 1.0f },
 };
 
 const unsigned it2_options_count = sizeof it2_options / sizeof it2_options[0];

@@ -467,6 +467,18 @@ static void test_in_training_the_policy_drives_and_learns_where_the_layer_would_
     assert_int_equal(model_store.n_updates, 5); /* every transition after the first frame */
 }
 
+static void test_with_detour_train_the_layer_drives_training_and_its_moves_are_learned(void **state)
+{
+    int32_t a[6];
+    app.cfg.detour_train = 1;
+    stalled_at_a_boundary(0, a);
+    for (int s = 0; s < 6; s++) {
+        assert_int_equal(a[s], s < 2 ? 2 : 3); /* as in the greedy run */
+    }
+    assert_int_equal(model_store.n_updates, 5);
+    assert_int_equal(model_store.last_action, 3); /* the layer's, not the policy's 2 */
+}
+
 #define T(f) cmocka_unit_test_setup(f, setup)
 int main(void)
 {
@@ -501,6 +513,7 @@ int main(void)
         T(test_in_a_greedy_run_following_a_boundary_drives_by_its_rule),
         T(test_in_training_the_policy_drives_and_learns_where_the_layer_would_follow),
         T(test_a_random_evaluation_acts_as_with_the_layer_off),
+        T(test_with_detour_train_the_layer_drives_training_and_its_moves_are_learned),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -50,6 +50,7 @@ static int observed(const struct it2_app *app, const char *name, float *out)
         { "select-best", (float)c->select_best },
         { "no-select-best", (float)c->select_best },
         { "random-eval", (float)c->eval_random },
+        { "detour-train", (float)c->detour_train },
         /* the detour layer and the shield copy their configuration once more */
         { "detour-stall", (float)app->detour.cfg.stall_steps },
         { "shield-margin", app->shield.cfg.margin_m },

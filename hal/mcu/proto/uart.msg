@@ -26,7 +26,7 @@
 # HEADER paths are from the repository's root. `#` starts a comment; an
 # indented comment line goes on with the one above.
 
-version 5
+version 6
 sync 0xA5 0x5A
 max_payload 120         # largest payload either side sends; LOG is cut to fit
 rx_max 100              # largest the firmware takes (its receive buffer): a FRAME
