@@ -20,23 +20,15 @@ import struct
 import subprocess
 import tempfile
 
-import pytest
 
 from it2lab.common import geometry, robot
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-ARGS = {}
+ARGS = {}  # REQUIRED's values (tests/conftest.py)
+REQUIRED = {"fw": "--fw FW_PROBE", "sim": "--sim SIM_PROBE"}
 PROBES = {}
 
-
-@pytest.fixture(scope="module", autouse=True)
-def _args(pytestconfig):
-    """The probes' paths, from the options (conftest.py beside this file)."""
-    for key, opt in (("fw", "--fw"), ("sim", "--sim")):
-        ARGS[key] = pytestconfig.getoption(opt)
-    if not all(ARGS.values()):
-        pytest.fail("usage: check_consts.py --fw FW_PROBE --sim SIM_PROBE", pytrace=False)
 
 
 def f32(x):

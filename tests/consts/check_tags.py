@@ -21,24 +21,14 @@ import struct
 import subprocess
 import zlib
 
-import pytest
 from it2nav import episode_event_t, motor_command_t, robot_pose_t, sensor_frame_t
 
 from it2lab.common import lcmwire
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-ARGS = {}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _args(pytestconfig):
-    """The probes' paths, from the options (conftest.py beside this file)."""
-    for key, opt in (("c", "--c"), ("sim", "--sim")):
-        ARGS[key] = pytestconfig.getoption(opt)
-    if not all(ARGS.values()):
-        pytest.fail("usage: check_tags.py --c C_PROBE --sim SIM_PROBE", pytrace=False)
-
+ARGS = {}  # REQUIRED's values (tests/conftest.py)
+REQUIRED = {"c": "--c C_PROBE", "sim": "--sim SIM_PROBE"}
 KEYS = [bytes(range(32)), b"\xff" * 32, bytes(32), hashlib.sha256(b"it2nav").digest()]
 
 

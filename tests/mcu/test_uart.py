@@ -21,22 +21,14 @@ import sys
 import tempfile
 
 import protovectors  # beside this file
-import pytest
 
 from it2lab.mcu import errors, uart  # PYTHONPATH=tools
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-ARGS = {}
+ARGS = {}  # REQUIRED's values (tests/conftest.py)
+REQUIRED = {"vectors": "--vectors PROTO_VECTORS", "cc": "--cc CC"}
 
-
-@pytest.fixture(scope="module", autouse=True)
-def _args(pytestconfig):
-    """The vectors' program and the C compiler, from the options (conftest.py beside this file)."""
-    for key, opt in (("vectors", "--vectors"), ("cc", "--cc")):
-        ARGS[key] = pytestconfig.getoption(opt)
-    if not all(ARGS.values()):
-        pytest.fail("usage: test_uart.py --vectors PROTO_VECTORS --cc CC", pytrace=False)
 
 
 def vectors():
