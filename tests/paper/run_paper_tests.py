@@ -964,6 +964,24 @@ def test_sweep_refuses_a_bad_experiment_arg_or_map_with_one_line_before_any_run(
         assert so == "" and not os.path.exists(out), (so, "%s exists" % out)
 
 
+def test_an_interrupted_sweep_says_in_one_line_that_it_resumes_and_keeps_its_finished_runs():
+    out = os.path.join(TMP, "interrupted")
+    p = subprocess.Popen(IT2 + ["sweep", "--algos", "it2fnn-q", "--seeds", "1-40", "--maps", SMALL_MAP,
+                                "--episodes", "3", "--jobs", "1", "--out", out],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    first = p.stdout.readline()
+    while first and not first.startswith("["):  # the config lines, then one run finished
+        first = p.stdout.readline()
+    p.send_signal(2)  # SIGINT, as ^C
+    so, se = p.communicate(timeout=60)
+    assert first.startswith("[") and p.returncode == 130, (first, p.returncode, se)
+    assert se.splitlines()[-1] == "error: it2 sweep: interrupted (run it again to resume)", se
+    assert "Traceback" not in se, se
+    rc, so, se = tool("sweep", "--algos", "it2fnn-q", "--seeds", "1", "--maps", SMALL_MAP,
+                      "--episodes", "3", "--jobs", "1", "--out", out)
+    assert rc == 0 and "done before" in so, (rc, so, se)
+
+
 def test_sweep_refuses_an_unknown_algorithm_with_status_2():
     rc, so, se = tool("sweep", "--algos", "dqn", "--seeds", "1", "--maps", SMALL_MAP,
                       "--out", os.path.join(TMP, "bad"))

@@ -84,9 +84,15 @@ def main(argv=None):
         if not isinstance(table[name], dict):
             break
         table = table[name]
-    module = table[name][0]
+    module, mod = table[name][0], None
     try:
-        status = importlib.import_module(module).main(argv)
+        mod = importlib.import_module(module)
+        status = mod.main(argv)
+    except KeyboardInterrupt:
+        # a command that keeps finished work says so (RESUMES = True)
+        hint = " (run it again to resume)" if getattr(mod, "RESUMES", False) else ""
+        print("error: it2 %s: interrupted%s" % (" ".join(path), hint), file=sys.stderr)
+        return 130
     except ModuleNotFoundError as e:
         top = (e.name or "").split(".")[0]
         if top not in INSTALL:

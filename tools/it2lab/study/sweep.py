@@ -64,6 +64,7 @@ EXPERIMENT = [os.environ["IT2_EXPERIMENT"]] if os.environ.get("IT2_EXPERIMENT") 
 EXPERIMENT_NAME = os.environ.get("IT2_EXPERIMENT") or "it2 run"
 ALGO_ORDER = algos.ORDER
 PATH_RATIO_TARGET = 1.2
+RESUMES = True                 # it2 (cli.py): an interrupted run says it resumes
 RUN_TIMEOUT_S = 3600
 CONFIG_ID_RE = re.compile(r"[0-9a-f]{12}")
 # Settings with columns of their own: left out of the settings column and
@@ -931,6 +932,3 @@ def main(argv):
     except (UsageError, engines.EngineError) as e:
         print(f"error: it2 sweep: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("error: it2 sweep: interrupted (run it again to resume)", file=sys.stderr)
-        return 130

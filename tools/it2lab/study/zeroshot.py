@@ -52,6 +52,7 @@ HELD_OUT_BELOW = 1000000       # it2 curriculum's map seeds start here
 SHIPPED = "maps/default.json,maps/corridor.json,maps/cluttered.json"
 OUTCOMES = ("goal", "collision", "timeout")
 RUN_TIMEOUT_S = 3600
+RESUMES = True                 # it2 (cli.py): an interrupted run says it resumes
 
 
 class UsageError(Exception):
@@ -521,9 +522,6 @@ def main(argv):
     except (UsageError, sweep.UsageError) as e:
         print(f"error: it2 zeroshot: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("error: it2 zeroshot: interrupted (run it again to resume)", file=sys.stderr)
-        return 130
     doc, _ = summarize(a, maps, argv)
     g, o = doc["overall"]["generated"], doc["overall"]
     ship = "; ".join("%s %d/%d" % (k, t["goal"], t["runs"]) for k, t in o["shipped"].items())
