@@ -62,6 +62,16 @@ int it2_blob_trailer_check(const uint8_t trailer[IT2_BLOB_TRAILER], uint32_t crc
     return it2_get32(trailer) == crc ? IT2_OK : IT2_E_CORRUPT;
 }
 
+void it2_blob_header_fields(const uint8_t header[IT2_BLOB_HEADER],
+                            struct it2_blob_fields *out)
+{
+    uint32_t vk = it2_get32(header + 4);
+    out->version = vk & 0xffffu;
+    out->kind = vk >> 16;
+    out->shape = it2_get32(header + 8);
+    out->length = it2_get32(header + 12);
+}
+
 int it2_blob_header_match(const uint8_t header[IT2_BLOB_HEADER], enum it2_algo kind,
                           size_t n)
 {

@@ -58,6 +58,16 @@ int it2_blob_header_check(const uint8_t header[IT2_BLOB_HEADER], size_t len);
 /* IT2_OK if a trailer carries crc, else IT2_E_CORRUPT. */
 int it2_blob_trailer_check(const uint8_t trailer[IT2_BLOB_TRAILER], uint32_t crc);
 
+/* What a header says, its fields as stored (to name what a file holds). */
+struct it2_blob_fields {
+    uint32_t version; /* layout version */
+    uint32_t kind;    /* model kind, enum it2_algo if below IT2_ALGO_COUNT */
+    uint32_t shape;
+    uint32_t length;  /* payload bytes */
+};
+void it2_blob_header_fields(const uint8_t header[IT2_BLOB_HEADER],
+                            struct it2_blob_fields *out);
+
 /* A checked header of the layout version, kind and shape of this build,
  * around exactly n payload bytes: IT2_OK, else IT2_E_VERSION. */
 int it2_blob_header_match(const uint8_t header[IT2_BLOB_HEADER], enum it2_algo kind,

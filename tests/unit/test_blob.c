@@ -80,6 +80,21 @@ static void test_blob_of_another_model_kind_is_refused(void **state)
     assert_int_equal(it2_blob_read(IT2_ALGO_BP_Q, buf, sizeof buf, &q, sizeof q), IT2_E_VERSION);
 }
 
+static void test_a_header_reads_back_the_kind_layout_and_length_written(void **state)
+{
+    uint8_t h[IT2_BLOB_HEADER];
+    struct it2_blob_fields f;
+    it2_blob_header(IT2_ALGO_BP_Q, 680u, h);
+    it2_blob_header_fields(h, &f);
+    assert_int_equal(f.kind, IT2_ALGO_BP_Q);
+    assert_int_equal(f.version, IT2_BLOB_VERSION);
+    assert_int_equal(f.length, 680u);
+    assert_int_equal(it2_blob_header_match(h, IT2_ALGO_BP_Q, 680u), IT2_OK);
+    f.shape ^= 1u; /* a header of another shape no longer matches */
+    h[8] = (uint8_t)f.shape;
+    assert_int_equal(it2_blob_header_match(h, IT2_ALGO_BP_Q, 680u), IT2_E_VERSION);
+}
+
 static void test_blob_of_another_payload_size_is_refused(void **state)
 {
     struct payload p, q;
@@ -270,6 +285,7 @@ int main(void)
         cmocka_unit_test(test_crc32_matches_the_standard_check_value),
         cmocka_unit_test(test_blob_round_trips_its_payload),
         cmocka_unit_test(test_blob_write_refuses_a_small_buffer),
+        cmocka_unit_test(test_a_header_reads_back_the_kind_layout_and_length_written),
         cmocka_unit_test(test_blob_with_any_flipped_bit_is_corrupt_and_payload_untouched),
         cmocka_unit_test(test_truncated_blob_is_corrupt),
         cmocka_unit_test(test_blob_of_another_model_kind_is_refused),

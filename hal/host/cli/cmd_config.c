@@ -18,24 +18,15 @@
 #include "run_app.h"
 #include "run_options.h"
 
-static unsigned get_u16(const uint8_t *p)
-{
-    return (unsigned)p[0] | (unsigned)p[1] << 8;
-}
-
-static unsigned long get_u32(const uint8_t *p)
-{
-    return (unsigned long)p[0] | (unsigned long)p[1] << 8 | (unsigned long)p[2] << 16 |
-           (unsigned long)p[3] << 24;
-}
-
 /* "fnn-q (layout 1, shape 0x...)" of a blob header, into out. */
 static void describe(const uint8_t h[IT2_BLOB_HEADER], char *out, size_t cap)
 {
-    unsigned kind = get_u16(h + 6);
-    const char *name = kind < IT2_ALGO_COUNT ? it2_algo_name((enum it2_algo)kind) : "unknown";
-    snprintf(out, cap, "%s (kind %u, layout %u, shape 0x%08lx, %lu bytes)", name, kind,
-             get_u16(h + 4), get_u32(h + 8), get_u32(h + 12));
+    struct it2_blob_fields b;
+    it2_blob_header_fields(h, &b);
+    const char *name = b.kind < IT2_ALGO_COUNT ? it2_algo_name((enum it2_algo)b.kind) : "unknown";
+    snprintf(out, cap, "%s (kind %lu, layout %lu, shape 0x%08lx, %lu bytes)", name,
+             (unsigned long)b.kind, (unsigned long)b.version, (unsigned long)b.shape,
+             (unsigned long)b.length);
 }
 
 /* Whether the file's parameters would load into a run of o: 0, or 2 after
