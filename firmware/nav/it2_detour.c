@@ -91,6 +91,7 @@ void it2_detour_reset(struct it2_detour *dt, float d_goal)
     dt->through = 0;
     dt->homing = 0;
     dt->behind_seen = 0;
+    dt->last_side = 0;
     for (unsigned k = 0; k < 3u; k++) {
         dt->mark_x[k] = 0.0f;
         dt->mark_y[k] = 0.0f;
@@ -450,6 +451,12 @@ static void it2_detour_mode(struct it2_detour *dt, const struct it2_detour_view 
                   !it2_detour_free(v, d_goal, reach);
         if (stall || hit) {
             dt->side = it2_detour_side(v, x, range_max);
+            /* no nearer the goal than where the last follow met its
+             * boundary: that way led back here, so go round the other */
+            if (dt->last_side != 0 && !(d_goal < dt->d_hit - p)) {
+                dt->side = (int8_t)-dt->last_side;
+            }
+            dt->last_side = dt->side;
             dt->d_hit = d_goal;
             dt->stalled = 0;
             dt->lost = IT2_DETOUR_CORNER_STEPS; /* as at reset */
@@ -524,8 +531,11 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
     it2_detour_mode(dt, &v, x, range_max, d_goal, d_min);
     if (dt->side == 0 && dt->homing) {
         /* TangentBug's motion to the goal after a detour: straight at it
-         * while the disc's way there is free, as far as the beams see */
-        if (it2_detour_free(&v, d_goal, range_max)) {
+         * while the disc's way there is free within the reach the detour
+         * ended on (a way free as far as the beams see would hand a robot
+         * leaving through a gap, an obstacle beyond it, straight back to
+         * the policy that the trap held) */
+        if (it2_detour_free(&v, d_goal, 2.0f * dt->cfg.follow_m)) {
             *action = it2_detour_aim(v.gx, v.gy);
             return 1;
         }

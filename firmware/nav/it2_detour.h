@@ -15,12 +15,14 @@
  * (Bug's hit point), it follows the boundary with a fixed rule (keep
  * follow_m from it on one side: the side that takes it round the end of
  * the obstacle across the goal's way nearer by way of that end,
- * TangentBug's |x - O| + |O - goal|). It leaves once the goal is free
- * within 2 follow_m and either it is closer to the goal than where it met
- * the boundary (Bug) or the free way reaches a point nearer the goal than
- * its best (TangentBug), and then drives straight at the goal while the
- * way stays open (TangentBug's motion to the goal); then the policy acts
- * again. While it follows, or while the policy has made no progress for
+ * TangentBug's |x - O| + |O - goal|; but a follow that starts no nearer
+ * the goal, by progress_m, than where the episode's last follow met its
+ * boundary goes the other way round: the last one's way led back). It
+ * leaves once the goal is free within 2 follow_m and either it is closer
+ * to the goal than where it met the boundary (Bug) or the free way
+ * reaches a point nearer the goal than its best (TangentBug), and then
+ * drives straight at the goal while the way stays open within 2 follow_m
+ * (TangentBug's motion to the goal); then the policy acts again. While it follows, or while the policy has made no progress for
  * half a stall with the goal blocked close ahead, and the goal is not free
  * within 2 follow_m, a gap the beams show passable (wider than the disc)
  * through which the robot can reach a point nearer the goal than its best
@@ -58,6 +60,7 @@ struct it2_detour {
     uint8_t through;      /* a detour steering for a gap: 1 short of it, 2 in it */
     uint8_t homing;       /* 1: a detour ended, straight at the goal while the way is free */
     uint8_t behind_seen;  /* bit k: mark k (IT2_DETOUR_BEHIND_*) holds a point */
+    int8_t last_side;     /* side of the episode's last follow; 0: none yet */
     /* Points kept in the robot frame (metres, x forward, y left) and
      * carried by it2_detour_drove: [IT2_DETOUR_BEHIND_*] the point each
      * end beam of the fan hit last, [IT2_DETOUR_AIM] the aim point of the

@@ -229,8 +229,9 @@ static void test_stops_following_once_closer_than_where_it_met_the_boundary(void
     state(0.7f, 2.0f, 5.0f, 0.0f, x); /* free within 2 follow_m, blocked beyond */
     assert_int_equal(step(&dt, x, 7.7f, &a), 1);  /* away from the goal */
     assert_int_equal(step(&dt, x, 7.65f, &a), 1); /* no nearer than the best by way of it */
-    assert_int_equal(step(&dt, x, 5.85f, &a), 0);
+    assert_int_equal(step(&dt, x, 5.85f, &a), 1);
     assert_int_equal(dt.side, 0);
+    assert_int_equal(a, STRAIGHT); /* on at the goal: the way is free within 2 follow_m */
 }
 
 static void test_stops_following_once_the_free_way_reaches_nearer_than_the_best(void **state_)
@@ -254,6 +255,56 @@ static void test_after_a_detour_the_policy_acts_once_the_way_is_blocked(void **s
     state(0.7f, 1.0f, 5.0f, 0.0f, x);
     assert_int_equal(step(&dt, x, 7.4f, &a), 0);
     assert_int_equal(dt.homing, 0);
+}
+
+static void test_after_a_detour_it_drives_on_at_the_goal_while_the_way_is_free_within_reach(void **state_)
+{
+    float x[IT2_N_IN];
+    unsigned a = 99u;
+    struct it2_detour dt = following_left(x);
+    state(0.7f, 5.0f, 5.0f, 0.0f, x);
+    assert_int_equal(step(&dt, x, 7.5f, &a), 1);
+    state(0.7f, 2.0f, 5.0f, 0.0f, x); /* free within 2 follow_m, blocked beyond */
+    assert_int_equal(step(&dt, x, 7.4f, &a), 1);
+    assert_int_equal(a, STRAIGHT);
+    assert_int_equal(dt.homing, 1);
+}
+
+/* A follow with the boundary on the left that ended at 7.5 m from the goal
+ * (the way there free), then the policy's, the way blocked again. */
+static struct it2_detour after_a_follow_on_the_left(float x[IT2_N_IN])
+{
+    unsigned a;
+    struct it2_detour dt = following_left(x);
+    state(0.7f, 5.0f, 5.0f, 0.0f, x);
+    assert_int_equal(step(&dt, x, 7.5f, &a), 1);
+    assert_int_equal(dt.side, 0);
+    state(0.7f, 1.0f, 5.0f, 0.0f, x);
+    assert_int_equal(step(&dt, x, 7.4f, &a), 0);
+    return dt;
+}
+
+static void test_a_follow_met_no_nearer_than_the_last_one_goes_the_other_way_round(void **state_)
+{
+    float x[IT2_N_IN];
+    struct it2_detour dt = after_a_follow_on_the_left(x);
+    state(0.7f, 2.0f, 5.0f, -0.8f, x); /* the boundary where the last one met it */
+    assert_true(steps_to_follow(&dt, x, 10) > 0);
+    assert_int_equal(dt.side, -1); /* the nearer boundary is on the left: the rule alone says 1 */
+}
+
+static void test_a_follow_met_nearer_than_the_last_one_keeps_to_the_rule(void **state_)
+{
+    float x[IT2_N_IN];
+    unsigned a;
+    int n = 0;
+    struct it2_detour dt = after_a_follow_on_the_left(x);
+    state(0.7f, 2.0f, 5.0f, -0.8f, x);
+    while (!step(&dt, x, 5.5f, &a) && n < 10) { /* 0.5 m nearer than the last met it */
+        n++;
+    }
+    assert_true(n < 10);
+    assert_int_equal(dt.side, 1);
 }
 
 /* The action of one following step with the boundary on the left. */
@@ -610,6 +661,9 @@ int main(void)
         cmocka_unit_test(test_stops_following_once_closer_than_where_it_met_the_boundary),
         cmocka_unit_test(test_stops_following_once_the_free_way_reaches_nearer_than_the_best),
         cmocka_unit_test(test_after_a_detour_the_policy_acts_once_the_way_is_blocked),
+        cmocka_unit_test(test_after_a_detour_it_drives_on_at_the_goal_while_the_way_is_free_within_reach),
+        cmocka_unit_test(test_a_follow_met_no_nearer_than_the_last_one_goes_the_other_way_round),
+        cmocka_unit_test(test_a_follow_met_nearer_than_the_last_one_keeps_to_the_rule),
         cmocka_unit_test(test_a_beam_grazing_an_edge_is_no_way_for_the_robot),
         cmocka_unit_test(test_boundary_ahead_turns_hard_away_from_the_followed_side),
         cmocka_unit_test(test_boundary_too_far_turns_towards_it),
