@@ -30,8 +30,9 @@ MCU_RAM_MAX   := $(or $(BOARD_RAM_MAX),4096)
 MCU_STACK_MAX := $(or $(BOARD_STACK_MAX),1024)
 MCU_WHOLE_STACK_MAX := $(or $(BOARD_WHOLE_STACK_MAX),1024)
 # Instructions per IT2FNN-Q control step, the mean (make size's bench):
-# training (choose + learn) and greedy, as make bench holds them.
-MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000
+# training (choose + learn) and greedy, as make bench holds them; greedy
+# steps that make no progress, where the detour layer works, too.
+MCU_STEP_BUDGETS := --budget train=40000 --budget eval=10000 --budget eval_stall=10000
 
 # IT2FNN-Q alone; 81 rules, so the KM index is one byte; no policy
 # selection (its parameter copy is past the RAM budget).

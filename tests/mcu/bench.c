@@ -1,6 +1,8 @@
 /* Cost of the control step on the Cortex-M4F, for `make size`: the real
  * control loop (it2_app_run) over a HAL of its own that makes up frames
- * (training episodes, then a greedy evaluation one) and times each step
+ * (training episodes, greedy evaluation ones, then a greedy one that makes
+ * no progress towards a blocked goal, so the detour layer stalls, looks
+ * for gaps and follows a boundary) and times each step
  * from frame delivered to command written, on the board clock. Run
  * under QEMU -icount shift=0 the clock counts executed instructions (one
  * per nanosecond of virtual time); a calibration loop checks that.
@@ -24,6 +26,10 @@ int main(void);
 #define TRAIN_STEPS 400
 #define EVAL_STEPS 100
 #define EPISODE_STEPS 50
+/* Twice the layer's stall: half a stall of policy alone, half of gap
+ * checks beside the policy, then a stall's worth of following. */
+#define STALL_STEPS ((int32_t)(2 * IT2_DETOUR_STALL_STEPS))
+#define STALL_FIRST (TRAIN_STEPS + EVAL_STEPS)
 
 struct timing {
     uint32_t n;
@@ -34,8 +40,10 @@ struct timing {
 static struct it2_rng frame_rng;
 static int32_t next_seq;
 static uint64_t t_frame;
-static uint8_t t_eval;
-static struct timing train, eval;
+static uint8_t t_eval, t_stall;
+static struct timing train, eval, eval_stall;
+static uint32_t stall_detour; /* of those, steps the detour layer drove */
+static struct it2_app app;
 
 static void timing_add(struct timing *t, uint32_t ticks)
 {
@@ -113,26 +121,31 @@ void hal_log(const char *msg, int32_t value)
 }
 
 /* Episodes of EPISODE_STEPS frames ending in a timeout, every obstacle
- * within sensor range so the speed law and the reward have work. */
+ * within sensor range so the speed law and the reward have work; then
+ * one greedy episode of STALL_STEPS at a constant goal distance, the goal
+ * straight ahead behind a wall 1 m off. */
 int hal_frame_read(struct hal_frame *f, uint32_t timeout_ms)
 {
     int32_t i = next_seq++;
+    int stall = i >= STALL_FIRST;
     (void)timeout_ms;
     memset(f, 0, sizeof *f);
     f->seq = i;
     f->utime = (int64_t)i * 100000;
-    f->episode = i / EPISODE_STEPS;
-    f->step = i % EPISODE_STEPS;
-    f->done = i >= TRAIN_STEPS + EVAL_STEPS;
+    f->episode = stall ? STALL_FIRST / EPISODE_STEPS : i / EPISODE_STEPS;
+    f->step = stall ? i - STALL_FIRST : i % EPISODE_STEPS;
+    f->done = i >= STALL_FIRST + STALL_STEPS;
     f->eval = i >= TRAIN_STEPS;
-    f->timeout = f->step == EPISODE_STEPS - 1;
+    f->timeout = f->step == (stall ? STALL_STEPS : EPISODE_STEPS) - 1;
     for (int b = 0; b < HAL_BEAMS; b++) {
-        f->ranges_m[b] = it2_rng_range(&frame_rng, 0.3f, 4.9f);
+        int wall = stall && b >= HAL_BEAMS / 2 - 2 && b <= HAL_BEAMS / 2 + 2;
+        f->ranges_m[b] = wall ? 1.0f : it2_rng_range(&frame_rng, 0.3f, 4.9f);
     }
     f->range_max_m = ((float)HAL_RANGE_MAX_M);
-    f->goal_dist_m = 12.0f - 0.15f * (float)f->step;
-    f->goal_angle_rad = it2_rng_range(&frame_rng, -3.1f, 3.1f);
+    f->goal_dist_m = stall ? 8.0f : 12.0f - 0.15f * (float)f->step;
+    f->goal_angle_rad = stall ? 0.0f : it2_rng_range(&frame_rng, -3.1f, 3.1f);
     t_eval = f->eval;
+    t_stall = (uint8_t)stall;
     t_frame = board_clock_ticks();
     return IT2_OK;
 }
@@ -141,11 +154,11 @@ int hal_command_write(const struct hal_command *cmd)
 {
     uint32_t ticks = (uint32_t)(board_clock_ticks() - t_frame);
     (void)cmd;
-    timing_add(t_eval ? &eval : &train, ticks);
+    /* the layer's mode after the step: following a boundary or homing */
+    timing_add(t_stall ? &eval_stall : t_eval ? &eval : &train, ticks);
+    stall_detour += t_stall && (app.detour.side != 0 || app.detour.homing);
     return IT2_OK;
 }
-
-static struct it2_app app;
 
 static __attribute__((noinline)) void setup(enum it2_algo algo)
 {
@@ -230,11 +243,15 @@ static int bench_network(enum it2_algo algo)
     it2_rng_seed(&frame_rng, 99u);
     train = none;
     eval = none;
+    eval_stall = none;
+    stall_detour = 0;
     setup(algo);
     int err = it2_app_run(&app);
     put_kv("run_result", (uint32_t)err);
     put_timing("train", &train);
     put_timing("eval", &eval);
+    put_timing("eval_stall", &eval_stall);
+    put_kv("eval_stall_detour", stall_detour);
     put_kv("updates", app.agent.updates);
     put_kv("refused", app.agent.refused);
     time_model_calls();

@@ -52,10 +52,12 @@ def main(argv):
     names = {
         "train": "control step, training (choose + learn)",
         "eval": "control step, greedy evaluation",
+        "eval_stall": "control step, greedy, no progress (detour)",
         "forward": "IT2FNN forward pass (5 outputs)",
         "update": "IT2FNN learning step (one output)",
         "sq_train": "stream-q control step, training",
         "sq_eval": "stream-q control step, greedy evaluation",
+        "sq_eval_stall": "stream-q control step, greedy, no progress",
         "sq_forward": "StreamQ forward pass (5 outputs)",
         "sq_update": "StreamQ learning step (ObGD, traces)",
     }
@@ -67,9 +69,11 @@ def main(argv):
         ins = {k: t[f"ticks_{k}"] * ns_per_tick for k in ("min", "mean", "max")}
         counts[key] = dict(ins, steps=t["steps"])
         us = {k: v / a.hz * 1e6 for k, v in ins.items()}
+        driven = kv.get(f"{key}_detour")
         print(f"  {label:42s} n={t['steps']:4d}  mean {ins['mean']:8.0f} ({us['mean']:6.1f} us)"
-              f"  min {ins['min']:8.0f}  max {ins['max']:8.0f} ({us['max']:6.1f} us)")
-    print(f"  stack high-water mark, painted, after {timings['train']['steps'] + timings['eval']['steps']}"
+              f"  min {ins['min']:8.0f}  max {ins['max']:8.0f} ({us['max']:6.1f} us)"
+              + ("" if driven is None else f"; the layer drove {driven}"))
+    print(f"  stack high-water mark, painted, after {sum(t['steps'] for k, t in timings.items() if k in ('train', 'eval', 'eval_stall'))}"
           f" control steps: {kv['stack_used']} B of {kv['stack_reserved']} B reserved;"
           f" updates {kv['updates']}, refused {kv['refused']};"
           f" stream-q updates {kv['sq_updates']}, refused {kv['sq_refused']}")
