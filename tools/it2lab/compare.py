@@ -38,6 +38,7 @@ ROOT = paths.ROOT
 SHIPPED = ("default", "cluttered", "corridor")
 UNIT_STEPS = 26000
 BUDGETS = (1, 10)
+DRL_BUDGETS = BUDGETS + (100,)  # 100 x: deep RL on the default map only
 EPISODES = 1500
 EVAL_EVERY = 5
 COLOR = algos.COLOR
@@ -217,7 +218,7 @@ def collect(a):
     if os.path.isdir(a.drl):
         for algo in sorted(os.listdir(a.drl)):
             for m in SHIPPED + ("mapgen",):
-                for b in BUDGETS:
+                for b in DRL_BUDGETS:
                     d = os.path.join(a.drl, algo, m, "%dx" % b)
                     for s in sorted(os.listdir(d)) if os.path.isdir(d) else ():
                         r = read(os.path.join(d, s, "result.json"))
@@ -283,7 +284,8 @@ def report(a):
 
 
 def compact(rows):
-    """One line per map and algorithm: both budgets side by side."""
+    """One line per map and algorithm: the 1 x and 10 x budgets side by side
+    (100 x, deep RL's alone, is in comparison.md)."""
     by = {}
     for r in rows:
         by.setdefault((r["map"], r["algo"]), {})[r["budget"]] = r
@@ -302,6 +304,8 @@ def compact(rows):
         b = by[(m, algo)]
         one, ten = b.get(1), b.get(10)
         ref = one or ten
+        if ref is None:
+            continue
         out.append("| %s | %s | %s | %s | %s; %s | %s | %s | %s |" % (
             m, LABEL.get(algo, algo), cell(one), cell(ten), pv(one), pv(ten),
             "-" if not one or one["path_ratio_median"] is None else "%.2f" % one["path_ratio_median"],
@@ -316,7 +320,7 @@ def plot(curves, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(SHIPPED), figsize=(15, 4.6), sharey=True)
-    top = UNIT_STEPS * max(BUDGETS)
+    top = UNIT_STEPS * max(int(k.partition("@")[2][:-1] or max(BUDGETS)) for _, k in curves)
     grid = [int(1000 * (top / 1000) ** (i / 60)) for i in range(61)]
     for ax, m in zip(axes, SHIPPED):
         for (cm, key), runs in sorted(curves.items()):
