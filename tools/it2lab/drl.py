@@ -155,6 +155,7 @@ def run(a):
     import it2lab.gym  # noqa: F401
 
     torch.set_num_threads(1)
+    version = git_version()  # of the code that runs: the checkout may move on during a long run
     os.makedirs(a.out, exist_ok=True)
     if a.maps_from_mapgen:
         train_maps = generated_maps(os.path.join(a.out, "maps"), a.seed, a.maps_from_mapgen)
@@ -211,7 +212,7 @@ def run(a):
               "model": model_size(model, a.algo), "config": config,
               "config_id": hashlib.sha256(json.dumps(config, sort_keys=True).encode())
               .hexdigest()[:12],
-              "version": git_version(),
+              "version": version,
               "versions": {"stable_baselines3": stable_baselines3.__version__,
                            "torch": torch.__version__, "gymnasium": gymnasium.__version__}}
     write_json(os.path.join(a.out, "result.json"), result)
