@@ -19,6 +19,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -968,11 +969,13 @@ def test_an_interrupted_sweep_says_in_one_line_that_it_resumes_and_keeps_its_fin
     out = os.path.join(TMP, "interrupted")
     p = subprocess.Popen(IT2 + ["sweep", "--algos", "it2fnn-q", "--seeds", "1-40", "--maps", SMALL_MAP,
                                 "--episodes", "3", "--jobs", "1", "--out", out],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                         # a job started in the background ignores SIGINT: give ^C back
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     first = p.stdout.readline()
     while first and not first.startswith("["):  # the config lines, then one run finished
         first = p.stdout.readline()
-    p.send_signal(2)  # SIGINT, as ^C
+    p.send_signal(signal.SIGINT)  # as ^C
     so, se = p.communicate(timeout=60)
     assert first.startswith("[") and p.returncode == 130, (first, p.returncode, se)
     assert se.splitlines()[-1] == "error: it2 sweep: interrupted (run it again to resume)", se
