@@ -146,12 +146,11 @@ static int it2_app_act(struct it2_app *app, const struct hal_frame *f,
         if (greedy) {
             it2_agent_reset(&app->agent); /* a greedy run learns nothing */
         } else {
-            /* The detour's move is the transition's action: Q-learning's
+            /* The detour's move a is the transition's action: Q-learning's
              * target takes the best next action, so it learns off-policy. */
-            unsigned detour = a;
-            err = it2_agent_step(&app->agent, x, reward, learn, 0, &a);
-            it2_agent_override(&app->agent, detour);
-            a = detour;
+            unsigned policy;
+            err = it2_agent_step(&app->agent, x, reward, learn, 0, &policy);
+            it2_agent_override(&app->agent, a);
         }
     } else {
         int explore = app->cfg.explore && !f->eval;

@@ -22,8 +22,9 @@
  * to the goal than where it met the boundary (Bug) or the free way
  * reaches a point nearer the goal than its best (TangentBug), and then
  * drives straight at the goal while the way stays open within 2 follow_m
- * (TangentBug's motion to the goal); then the policy acts again. While it follows, or while the policy has made no progress for
- * half a stall with the goal blocked close ahead, and the goal is not free
+ * (TangentBug's motion to the goal); then the policy acts again. While it
+ * follows, or while the policy has made no progress for half a stall with
+ * the goal blocked close ahead, and the goal is not free
  * within 2 follow_m, a gap the beams show passable (wider than the disc)
  * through which the robot can reach a point nearer the goal than its best
  * is steered through; a follow ends once through it. The obstacle point

@@ -154,8 +154,8 @@ int hal_command_write(const struct hal_command *cmd)
 {
     uint32_t ticks = (uint32_t)(board_clock_ticks() - t_frame);
     (void)cmd;
-    /* the layer's mode after the step: following a boundary or homing */
     timing_add(t_stall ? &eval_stall : t_eval ? &eval : &train, ticks);
+    /* the layer's mode after the step: following a boundary or homing */
     stall_detour += t_stall && (app.detour.side != 0 || app.detour.homing);
     return IT2_OK;
 }

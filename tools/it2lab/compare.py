@@ -315,12 +315,19 @@ def compact(rows):
     return "\n".join(out)
 
 
+def curve_budget(key):
+    """The budget a curve runs to: a deep-RL run's own ("dqn-default@100x"),
+    else the firmware's largest."""
+    _, _, budget = key.partition("@")
+    return int(budget[:-1]) if budget else max(BUDGETS)
+
+
 def plot(curves, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(SHIPPED), figsize=(15, 4.6), sharey=True)
-    top = UNIT_STEPS * max(int(k.partition("@")[2][:-1] or max(BUDGETS)) for _, k in curves)
+    top = UNIT_STEPS * max(curve_budget(key) for _, key in curves)
     grid = [int(1000 * (top / 1000) ** (i / 60)) for i in range(61)]
     for ax, m in zip(axes, SHIPPED):
         for (cm, key), runs in sorted(curves.items()):

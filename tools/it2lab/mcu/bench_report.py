@@ -73,7 +73,8 @@ def main(argv):
         print(f"  {label:42s} n={t['steps']:4d}  mean {ins['mean']:8.0f} ({us['mean']:6.1f} us)"
               f"  min {ins['min']:8.0f}  max {ins['max']:8.0f} ({us['max']:6.1f} us)"
               + ("" if driven is None else f"; the layer drove {driven}"))
-    print(f"  stack high-water mark, painted, after {sum(t['steps'] for k, t in timings.items() if k in ('train', 'eval', 'eval_stall'))}"
+    loop_steps = sum(timings[k]["steps"] for k in ("train", "eval", "eval_stall") if k in timings)
+    print(f"  stack high-water mark, painted, after {loop_steps}"
           f" control steps: {kv['stack_used']} B of {kv['stack_reserved']} B reserved;"
           f" updates {kv['updates']}, refused {kv['refused']};"
           f" stream-q updates {kv['sq_updates']}, refused {kv['sq_refused']}")
