@@ -32,6 +32,11 @@ static const float it2_detour_action_deg[IT2_N_OUT] = IT2_ACTION_DEG;
     (1.0f - IT2_DETOUR_SPACING_A2 / 2.0f * \
                 (1.0f - IT2_DETOUR_SPACING_A2 / 12.0f * (1.0f - IT2_DETOUR_SPACING_A2 / 30.0f)))
 
+/* its sine, to the a^5 term, folded likewise */
+#define IT2_DETOUR_SPACING_SIN \
+    (IT2_DETOUR_SPACING_RAD * \
+     (1.0f - IT2_DETOUR_SPACING_A2 / 6.0f * (1.0f - IT2_DETOUR_SPACING_A2 / 20.0f)))
+
 /* A frame's beams as the gap rule reads them: ranges capped at D, how far
  * along each the robot's centre can go (keep short of what it hit), and
  * the directions of beams 1 .. HAL_BEAMS (entry i: beam i - 1; the ends'
@@ -208,6 +213,7 @@ static int it2_detour_gap_of(const struct it2_detour_scan *sc, float range_max, 
             if (d2 < best) {
                 best = d2;
                 *gap = g;
+                gap->reach2 = d2;
                 found = 1;
             }
         }
@@ -253,7 +259,7 @@ static float it2_detour_behind(struct it2_detour *dt, unsigned k,
 
 void it2_detour_drove(struct it2_detour *dt, unsigned action, float step_m)
 {
-    if (dt->cfg.stall_steps == 0u || (dt->behind_seen == 0u && dt->through != 2u)) {
+    if (dt->cfg.stall_steps == 0u || (dt->behind_seen == 0u && dt->through == 0u)) {
         return;
     }
     float theta = it2_action_angle(action), tx, ty, s, c;
@@ -469,17 +475,47 @@ static void it2_detour_mode(struct it2_detour *dt, const struct it2_detour_view 
     }
 }
 
+/* (x, y) lies more than a beam spacing inside the fan and the beam
+ * nearest its direction reads beyond it: the way to a gap's aim point
+ * still open, though the frame shows the gap no longer (its edges, put on
+ * the beams inside them, too close together at this range or angle).
+ * Nearer the fan's ends a gap passing abeam is the edge memory's to show. */
+static int it2_detour_way_open(const struct it2_detour_view *v, float x, float y)
+{
+    const struct it2_detour_scan *sc = &v->sc;
+    float best = -2.0f, r = 0.0f, len = it2_sqrtf(x * x + y * y);
+    if (!(x > IT2_DETOUR_SPACING_SIN * len)) {
+        return 0;
+    }
+    for (unsigned i = 1u; i <= HAL_BEAMS; i++) {
+        float dot = IT2_DETOUR_C(sc, i) * x + IT2_DETOUR_S(sc, i) * y;
+        if (dot > best) {
+            best = dot;
+            r = sc->r[i];
+        }
+    }
+    return r >= len;
+}
+
 /* A passable gap through which a point nearer the goal than the best so
  * far is seen, while a detour is under way or the goal is blocked: steer
  * for it (1, *action set). */
 static int it2_detour_gap_step(struct it2_detour *dt, const struct it2_detour_view *v,
-                               float range_max, unsigned *action)
+                               float range_max, float d_goal, unsigned *action)
 {
     struct it2_gap gap;
-    float reach = dt->d_best - dt->cfg.progress_m;
+    const float p = dt->cfg.progress_m, best = dt->d_best - p;
+    /* while following, a gap in the boundary followed need only reach
+     * nearer than the robot is: the follow would go through it were it
+     * wider than 2 follow_m, and the best, met against a wall short of
+     * the gap, may lie nearer than anything the beams see through it */
+    float reach = dt->side != 0 && d_goal - p > best ? d_goal - p : best;
     if (!(reach > 0.0f) ||
         !it2_detour_gap_of(&v->sc, range_max, IT2_DETOUR_KEEP_M, v->gx, v->gy, reach, &gap)) {
         return 0;
+    }
+    if (!(best > 0.0f && gap.reach2 < best * best) && !(gap.aim_y * (float)dt->side > 0.0f)) {
+        return 0; /* no nearer than the best, and across from the boundary */
     }
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
     if (dt->side != 0) {
@@ -513,13 +549,15 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
      * going round what blocks the goal, is left alone */
     int wants_gap = dt->side != 0 || (blocked && dt->stalled >= dt->cfg.stall_steps / 2u);
     if (wants_gap && !it2_detour_free(&v, d_goal, 2.0f * dt->cfg.follow_m) &&
-        it2_detour_gap_step(dt, &v, range_max, action)) {
+        it2_detour_gap_step(dt, &v, range_max, d_goal, action)) {
         return 1;
     }
     const float aim_x = dt->mark_x[IT2_DETOUR_AIM], aim_y = dt->mark_y[IT2_DETOUR_AIM];
-    if (dt->through == 2u && aim_x > 0.0f) {
-        /* in the gap, its edges abeam beyond the fan: on for the point
-         * beyond it, where it was last seen */
+    if (dt->through != 0u && aim_x > 0.0f &&
+        (dt->through == 2u || it2_detour_way_open(&v, aim_x, aim_y))) {
+        /* in the gap, its edges abeam beyond the fan, or short of it while
+         * the way there reads open: on for the point beyond it, where it
+         * was last seen */
         *action = it2_detour_aim(aim_x, aim_y);
         return 1;
     }
