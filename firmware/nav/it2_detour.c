@@ -213,7 +213,6 @@ static int it2_detour_gap_of(const struct it2_detour_scan *sc, float range_max, 
             if (d2 < best) {
                 best = d2;
                 *gap = g;
-                gap->reach2 = d2;
                 found = 1;
             }
         }
@@ -501,21 +500,13 @@ static int it2_detour_way_open(const struct it2_detour_view *v, float x, float y
  * far is seen, while a detour is under way or the goal is blocked: steer
  * for it (1, *action set). */
 static int it2_detour_gap_step(struct it2_detour *dt, const struct it2_detour_view *v,
-                               float range_max, float d_goal, unsigned *action)
+                               float range_max, unsigned *action)
 {
     struct it2_gap gap;
-    const float p = dt->cfg.progress_m, best = dt->d_best - p;
-    /* while following, a gap in the boundary followed need only reach
-     * nearer than the robot is: the follow would go through it were it
-     * wider than 2 follow_m, and the best, met against a wall short of
-     * the gap, may lie nearer than anything the beams see through it */
-    float reach = dt->side != 0 && d_goal - p > best ? d_goal - p : best;
+    float reach = dt->d_best - dt->cfg.progress_m;
     if (!(reach > 0.0f) ||
         !it2_detour_gap_of(&v->sc, range_max, IT2_DETOUR_KEEP_M, v->gx, v->gy, reach, &gap)) {
         return 0;
-    }
-    if (!(best > 0.0f && gap.reach2 < best * best) && !(gap.aim_y * (float)dt->side > 0.0f)) {
-        return 0; /* no nearer than the best, and across from the boundary */
     }
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
     if (dt->side != 0) {
@@ -549,7 +540,7 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
      * going round what blocks the goal, is left alone */
     int wants_gap = dt->side != 0 || (blocked && dt->stalled >= dt->cfg.stall_steps / 2u);
     if (wants_gap && !it2_detour_free(&v, d_goal, 2.0f * dt->cfg.follow_m) &&
-        it2_detour_gap_step(dt, &v, range_max, d_goal, action)) {
+        it2_detour_gap_step(dt, &v, range_max, action)) {
         return 1;
     }
     const float aim_x = dt->mark_x[IT2_DETOUR_AIM], aim_y = dt->mark_y[IT2_DETOUR_AIM];

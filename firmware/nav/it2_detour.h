@@ -83,7 +83,6 @@ struct it2_gap {
     float aim_x;
     float aim_y;
     int inside;   /* 1: the robot's centre lies within the disc on its edges */
-    float reach2; /* squared distance from the goal of the point reached through it */
 };
 
 /* Configure and start an episode at goal distance 0. */

@@ -552,35 +552,6 @@ static void test_a_gap_lost_from_short_of_it_leaves_the_follow_going(void **stat
     assert_int_equal(dt.through, 0);
 }
 
-static void test_following_takes_a_gap_in_its_boundary_reaching_nearer_than_now_not_the_best(void **state_)
-{
-    float x[IT2_N_IN], r[HAL_BEAMS];
-    unsigned a = 99u;
-    struct it2_detour dt = following_left(x); /* best 6 m */
-    wall_left(0.7f, 0.5f, 1.5f, r);           /* the followed wall opens ahead-left */
-    sectors_of(r, 0.5f, x); /* the goal 10 m away on the left: 6.8 m from what the gap shows */
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 10.0f, min_range(r), &a), 1);
-    assert_int_equal(a, LEFT30);
-    assert_int_equal(dt.through, 1);
-}
-
-static void test_a_gap_across_from_the_boundary_no_nearer_than_the_best_is_passed(void **state_)
-{
-    float x[IT2_N_IN], r[HAL_BEAMS], open[HAL_BEAMS], wall[HAL_BEAMS];
-    unsigned a = 99u;
-    struct it2_detour dt = following_left(x); /* best 6 m */
-    wall_left(0.7f, 0.5f, 1.5f, open);
-    wall_left(0.7f, 10.0f, 10.0f, wall); /* the followed wall, unbroken */
-    for (int i = 0; i < HAL_BEAMS; i++) { /* the opening mirrored onto a wall on the right */
-        float right = open[HAL_BEAMS - 1 - i];
-        r[i] = wall[i] < right ? wall[i] : right;
-    }
-    sectors_of(r, -0.5f, x); /* the goal 10 m away on the right */
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 10.0f, min_range(r), &a), 1);
-    assert_int_equal(dt.through, 0);
-    assert_int_equal(dt.side, 1); /* the follow goes on */
-}
-
 static void test_a_gap_lost_from_sight_short_of_it_is_steered_on_for_while_its_way_reads_open(void **state_)
 {
     float x[IT2_N_IN], r[HAL_BEAMS];
@@ -727,8 +698,6 @@ int main(void)
         cmocka_unit_test(test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond),
         cmocka_unit_test(test_past_the_point_beyond_the_gap_the_detour_ends_straight_at_the_goal),
         cmocka_unit_test(test_a_gap_lost_from_short_of_it_leaves_the_follow_going),
-        cmocka_unit_test(test_following_takes_a_gap_in_its_boundary_reaching_nearer_than_now_not_the_best),
-        cmocka_unit_test(test_a_gap_across_from_the_boundary_no_nearer_than_the_best_is_passed),
         cmocka_unit_test(test_a_gap_lost_from_sight_short_of_it_is_steered_on_for_while_its_way_reads_open),
         cmocka_unit_test(test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot),
         cmocka_unit_test(test_an_edge_the_end_beam_hit_stands_once_it_is_behind_the_fan),
