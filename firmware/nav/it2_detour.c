@@ -554,6 +554,7 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
     }
     if (dt->through == 2u) {
         dt->side = 0; /* past the point beyond the gap it was in: through, the detour is over */
+        dt->stalled = 0;
         dt->homing = 1;
     }
     dt->through = 0; /* lost from short of it: the follow goes on */

@@ -27,12 +27,12 @@
  * the goal blocked close ahead, and the goal is not free
  * within 2 follow_m, a gap the beams show passable (wider than the disc)
  * through which the robot can reach a point nearer the goal than its best
- * is steered through; a follow ends once through it. A gap a follow
- * steers for that a later frame, short of it, no longer shows (its edges,
- * put on the beams inside them, too close together at that range or angle)
- * is steered on for while its aim point lies more than a beam spacing
- * inside the fan and the beam nearest it reads beyond it; else the follow
- * goes on. The obstacle point
+ * is steered through; a follow ends once through it, the stall count
+ * restarted. A gap a follow steers for that a later frame, short of it,
+ * no longer shows (its edges, put on the beams inside them, too close
+ * together at that range or angle) is steered on for while its aim point
+ * lies more than a beam spacing inside the fan and the beam nearest it
+ * reads beyond it; else the follow goes on. The obstacle point
  * each end beam of the fan hit last, and the aim point beyond a gap, are
  * kept for a few steps by dead reckoning from the actions driven
  * (it2_detour_drove), so a gap passed abeam, its near edge just behind the

@@ -528,6 +528,24 @@ static void test_past_the_point_beyond_the_gap_the_detour_ends_straight_at_the_g
     assert_int_equal(dt.through, 0);
 }
 
+static void test_a_detour_ended_through_a_gap_waits_a_whole_stall_to_follow_again(void **state_)
+{
+    float x[IT2_N_IN], r[HAL_BEAMS];
+    unsigned a;
+    struct it2_detour dt = in_a_gap_out_of_sight(r, x);
+    for (int n = 0; n < 6; n++) { /* on through the gap, no nearer the goal */
+        assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, D, &a), 1);
+        it2_detour_drove(&dt, STRAIGHT, 0.05f);
+    }
+    it2_detour_drove(&dt, STRAIGHT, 1.2f);
+    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, D, &a), 1);
+    assert_int_equal(dt.side, 0);
+    /* beyond it, an obstacle across the goal's way: the policy's turn for
+     * a whole stall, not a follow at once for the stall the gap took */
+    state(2.0f, 1.0f, 2.0f, 0.0f, x);
+    assert_int_equal(steps_to_follow(&dt, x, 10), 5);
+}
+
 /* One step beside the wall 0.7 m to the left, open between x_lo and x_hi
  * ahead, the goal at bearing / pi: 1 if the layer drove. */
 static int step_beside_an_opening(struct it2_detour *dt, float x_lo, float x_hi, float bearing)
@@ -697,6 +715,7 @@ int main(void)
         cmocka_unit_test(test_following_passes_a_gap_too_narrow_for_the_robot),
         cmocka_unit_test(test_in_a_gap_out_of_sight_it_steers_on_for_the_point_beyond),
         cmocka_unit_test(test_past_the_point_beyond_the_gap_the_detour_ends_straight_at_the_goal),
+        cmocka_unit_test(test_a_detour_ended_through_a_gap_waits_a_whole_stall_to_follow_again),
         cmocka_unit_test(test_a_gap_lost_from_short_of_it_leaves_the_follow_going),
         cmocka_unit_test(test_a_gap_lost_from_sight_short_of_it_is_steered_on_for_while_its_way_reads_open),
         cmocka_unit_test(test_an_edge_just_behind_the_fan_bounds_a_gap_beside_the_robot),
