@@ -366,11 +366,10 @@ struct it2_detour_view {
 static void it2_detour_view(struct it2_detour_view *v, const struct it2_detour *dt,
                             const float ranges[HAL_BEAMS],
                             const float behind[2], float bearing, float range_max,
-                            float d_goal, float gx, float gy)
+                            float d_goal)
 {
     it2_detour_scan(dt, ranges, behind, range_max, IT2_DETOUR_KEEP_M, &v->sc);
-    v->gx = gx;
-    v->gy = gy;
+    it2_detour_goal(d_goal, bearing, &v->gx, &v->gy);
     v->clear = 0.0f;
     if (bearing >= -0.5f && bearing <= 0.5f && d_goal > 0.0f) {
         float len = d_goal < range_max ? d_goal : range_max;
@@ -503,33 +502,16 @@ static int it2_detour_way_open(const struct it2_detour_view *v, float x, float y
     return r >= len;
 }
 
-/* Some beam's free stretch passes within reach_m of the goal (gx, gy):
- * else no gap can lead there, its points lying on its beams, and the
- * frame need not be read for one. */
-static int it2_detour_may_reach(const struct it2_detour *dt, const float ranges[HAL_BEAMS],
-                                float range_max, float gx, float gy, float reach_m)
-{
-    float best = reach_m * reach_m;
-    for (unsigned i = 0; i < HAL_BEAMS; i++) {
-        float c = dt->beam_c[i], s = dt->beam_s[i];
-        float len = ranges[i] < range_max ? ranges[i] - IT2_DETOUR_KEEP_M : range_max;
-        float t = gx * c + gy * s;
-        t = t < 0.0f ? 0.0f : t > len ? len : t;
-        float dx = gx - t * c, dy = gy - t * s;
-        if (dx * dx + dy * dy < best) {
-            return 1;
-        }
-    }
-    return 0;
-}
-
-/* A passable gap through which a point within reach_m of the goal is
- * seen: steer for it (1, *action set). */
+/* A passable gap through which a point nearer the goal than the best so
+ * far is seen, while a detour is under way or the goal is blocked: steer
+ * for it (1, *action set). */
 static int it2_detour_gap_step(struct it2_detour *dt, const struct it2_detour_view *v,
-                               float range_max, float reach_m, unsigned *action)
+                               float range_max, unsigned *action)
 {
     struct it2_gap gap;
-    if (!it2_detour_gap_of(&v->sc, range_max, IT2_DETOUR_KEEP_M, v->gx, v->gy, reach_m, &gap)) {
+    float reach = dt->d_best - dt->cfg.progress_m;
+    if (!(reach > 0.0f) ||
+        !it2_detour_gap_of(&v->sc, range_max, IT2_DETOUR_KEEP_M, v->gx, v->gy, reach, &gap)) {
         return 0;
     }
     *action = it2_detour_aim(gap.aim_x, gap.aim_y);
@@ -554,33 +536,18 @@ int it2_detour_step(struct it2_detour *dt, const float ranges[HAL_BEAMS],
         behind[k] = it2_detour_behind(dt, k, ranges, range_max);
     }
     int blocked = it2_detour_blocked(dt, ranges, x[3], d_goal);
-    /* a gap while following, or towards a blocked goal: one leading nearer
-     * than the best once the policy has made no progress for half a stall;
-     * before that, only one leading twice the follower's reach nearer (an
-     * open map's policy, going round what blocks the goal, is left alone,
-     * but not driven past a wall's one opening) */
-    int early = dt->side == 0 && dt->stalled < dt->cfg.stall_steps / 2u;
-    int policy_turn = early && !dt->homing;
-    float reach = dt->d_best - (early ? 4.0f * dt->cfg.follow_m : dt->cfg.progress_m);
-    int gap_due = dt->side != 0 || blocked;
-    if (policy_turn && !gap_due) {
+    if (dt->side == 0 && !dt->homing && dt->stalled < dt->cfg.stall_steps / 2u) {
         return 0; /* the policy acts, and no rule needs the frame read further */
     }
-    float gx, gy;
-    it2_detour_goal(d_goal, x[3], &gx, &gy);
-    int wants_gap = gap_due && reach > 0.0f &&
-                    it2_detour_may_reach(dt, ranges, range_max, gx, gy, reach);
-    if (policy_turn && !wants_gap) {
-        return 0;
-    }
     struct it2_detour_view v;
-    it2_detour_view(&v, dt, ranges, behind, x[3], range_max, d_goal, gx, gy);
+    it2_detour_view(&v, dt, ranges, behind, x[3], range_max, d_goal);
+    /* a gap while following, or when the policy has made no progress
+     * towards a blocked goal for half a stall: an open map's policy,
+     * going round what blocks the goal, is left alone */
+    int wants_gap = dt->side != 0 || (blocked && dt->stalled >= dt->cfg.stall_steps / 2u);
     if (wants_gap && !it2_detour_free(&v, d_goal, 2.0f * dt->cfg.follow_m) &&
-        it2_detour_gap_step(dt, &v, range_max, reach, action)) {
+        it2_detour_gap_step(dt, &v, range_max, action)) {
         return 1;
-    }
-    if (policy_turn) {
-        return 0;
     }
     const float aim_x = dt->mark_x[IT2_DETOUR_AIM], aim_y = dt->mark_y[IT2_DETOUR_AIM];
     if (dt->through != 0u && aim_x > 0.0f &&

@@ -23,21 +23,20 @@
  * reaches a point nearer the goal than its best (TangentBug), and then
  * drives straight at the goal while the way stays open within 2 follow_m
  * (TangentBug's motion to the goal); then the policy acts again. While it
- * follows, or while the goal is blocked close ahead, and the goal is not
- * free within 2 follow_m, a gap the beams show passable (wider than the
- * disc) through which the robot can reach a point nearer the goal than its
- * best (by over 4 follow_m while the policy has made progress within half
- * a stall, no follow under way) is steered through; a follow ends once
- * through it, the stall count restarted. A gap a follow steers for that a
- * later frame, short of it, no longer shows (its edges, put on the beams
- * inside them, too close together at that range or angle) is steered on
- * for while its aim point lies more than a beam spacing inside the fan
- * and the beam nearest it reads beyond it; else the follow goes on. The
- * obstacle point each end beam of the fan hit last, and the aim point
- * beyond a gap, are kept for a few steps by dead reckoning from the
- * actions driven (it2_detour_drove), so a gap passed abeam, its near edge
- * just behind the fan, is seen, and a robot in a gap drives on until past
- * it. Needs no map
+ * follows, or while the policy has made no progress for half a stall with
+ * the goal blocked close ahead, and the goal is not free
+ * within 2 follow_m, a gap the beams show passable (wider than the disc)
+ * through which the robot can reach a point nearer the goal than its best
+ * is steered through; a follow ends once through it, the stall count
+ * restarted. A gap a follow steers for that a later frame, short of it,
+ * no longer shows (its edges, put on the beams inside them, too close
+ * together at that range or angle) is steered on for while its aim point
+ * lies more than a beam spacing inside the fan and the beam nearest it
+ * reads beyond it; else the follow goes on. The obstacle point
+ * each end beam of the fan hit last, and the aim point beyond a gap, are
+ * kept for a few steps by dead reckoning from the actions driven
+ * (it2_detour_drove), so a gap passed abeam, its near edge just behind the
+ * fan, is seen, and a robot in a gap drives on until past it. Needs no map
  * and no pose: the beams, goal distance and bearing (docs/model.md,
  * "Detour layer"). */
 #ifndef IT2_DETOUR_H

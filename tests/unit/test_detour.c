@@ -641,9 +641,7 @@ static void test_a_blocked_goal_steers_for_a_gap_after_half_a_stall(void **state
     struct it2_detour dt = detour_on(50u);
     float x[IT2_N_IN], r[HAL_BEAMS];
     unsigned a = 99u;
-    /* the goal ahead behind the wall, a gap to the left through which a
-     * point 2.3 m nearer shows: under 2 follow_m nearer, so not at once */
-    wall_ahead(1.0f, 0.6f, 1.6f, r);
+    wall_ahead(1.0f, 0.6f, 1.6f, r); /* the goal ahead behind the wall, a gap to the left */
     sectors_of(r, 0.0f, x);
     for (int i = 1; i < 25; i++) {
         assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 0);
@@ -651,21 +649,6 @@ static void test_a_blocked_goal_steers_for_a_gap_after_half_a_stall(void **state
     assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
     assert_true(a == LEFT30 || a == LEFT15);
     assert_int_equal(dt.side, 0); /* no detour under way */
-}
-
-static void test_a_blocked_goal_steers_at_once_for_a_gap_leading_twice_the_followers_reach_nearer(void **state_)
-{
-    struct it2_detour dt = detour_on(50u);
-    float x[IT2_N_IN], r[HAL_BEAMS];
-    unsigned a = 99u;
-    /* the goal 30 deg left behind the wall; through the gap beside it a
-     * point 4.7 m nearer shows, over 2 x 2 follow_m: a wall's one opening
-     * the policy would drive past while it gains on the goal */
-    wall_ahead(1.0f, 0.6f, 1.6f, r);
-    sectors_of(r, 1.0f / 6.0f, x);
-    assert_int_equal(it2_detour_step(&dt, r, x, D, 6.0f, min_range(r), &a), 1);
-    assert_true(a == LEFT30 || a == LEFT15);
-    assert_int_equal(dt.side, 0);
 }
 
 static void test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy(void **state_)
@@ -740,7 +723,6 @@ int main(void)
         cmocka_unit_test(test_an_edge_more_than_a_beam_spacing_behind_is_forgotten),
         cmocka_unit_test(test_a_reset_forgets_the_edges_behind_the_fan),
         cmocka_unit_test(test_a_blocked_goal_steers_for_a_gap_after_half_a_stall),
-        cmocka_unit_test(test_a_blocked_goal_steers_at_once_for_a_gap_leading_twice_the_followers_reach_nearer),
         cmocka_unit_test(test_a_goal_not_blocked_nearby_leaves_the_gap_to_the_policy),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
