@@ -18,7 +18,7 @@
 # as a task on a Ray cluster (a local Ray instance without RAY_ADDRESS);
 # `make ray` installs Ray (the ray extra) into build/venv, a stamp of its own,
 # needed only by that engine and by the smoke suite: `make run` and `make
-# test-unit` never install it (docs/results.md, "Sweeps on a cluster").
+# test-unit` never install it (docs/tools.md, "Sweeps on a cluster").
 
 ALGOS       ?= it2fnn-q,fnn-q,bp-q
 SEEDS       ?= 1-30

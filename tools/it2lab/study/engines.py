@@ -28,7 +28,7 @@ ends with a line naming the node, its host and the version it ran.
 
 This module is pickled by value into the tasks (ray.cloudpickle), so a
 worker needs Ray (the same version, same Python) and the built checkout,
-not this package on its path. docs/results.md, "Sweeps on a cluster".
+not this package on its path. docs/tools.md, "Sweeps on a cluster".
 """
 import logging
 import os

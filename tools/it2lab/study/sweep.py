@@ -850,7 +850,7 @@ and settings columns; docs/results.md every other column). Exit status:
 start --head` on a head node), or without --address on a local Ray
 instance of --jobs CPUs started for the sweep; the results come back into
 DIR, the summary is the same bytes as the local engine's, and runs done
-before are never submitted (it2lab.study.engines; docs/results.md,
+before are never submitted (it2lab.study.engines; docs/tools.md,
 "Sweeps on a cluster"). Ray lives in build/venv (`make ray`): without it,
 --engine ray ends with one line saying so (exit 2).
 """
