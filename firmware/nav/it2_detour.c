@@ -205,11 +205,14 @@ static int it2_detour_gap_of(const struct it2_detour_scan *sc, float range_max, 
     int found = 0;
     /* two free beams at least: one alone says nothing of the width */
     for (unsigned a = 0; a + 3u < IT2_DETOUR_SCAN; a++) {
+        /* a beam between short of a's range and the depth (it2_detour_deep)
+         * bounds no gap from a with any b beyond it */
+        const float deep = sc->r[a] + 2.0f * keep_m;
+        if (!(sc->r[a + 1u] >= deep)) {
+            continue;
+        }
         for (unsigned b = a + 3u; b < IT2_DETOUR_SCAN; b++) {
-            /* a beam between short of a's range and the depth bounds no
-             * gap from a with any b beyond it */
-            if (!(sc->r[b - 1u] >= sc->r[a] + 2.0f * keep_m) ||
-                !(sc->r[a + 1u] >= sc->r[a] + 2.0f * keep_m)) {
+            if (!(sc->r[b - 1u] >= deep)) {
                 break;
             }
             if (!(sc->r[a] < range_max && sc->r[b] < range_max) ||
