@@ -20,7 +20,6 @@ import struct
 import subprocess
 import tempfile
 
-
 from it2lab.common import geometry, robot
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -28,7 +27,6 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 ARGS = {}  # REQUIRED's values (tests/conftest.py)
 REQUIRED = {"fw": "--fw FW_PROBE", "sim": "--sim SIM_PROBE"}
 PROBES = {}
-
 
 
 def f32(x):

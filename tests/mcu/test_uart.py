@@ -30,7 +30,6 @@ ARGS = {}  # REQUIRED's values (tests/conftest.py)
 REQUIRED = {"vectors": "--vectors PROTO_VECTORS", "cc": "--cc CC"}
 
 
-
 def vectors():
     return protovectors.read(ARGS["vectors"])
 
